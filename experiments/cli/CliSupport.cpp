@@ -1,0 +1,59 @@
+#include "CliSupport.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+
+namespace hitmap::cli {
+
+Args::Args(const std::vector<std::string>& argv, const std::vector<std::string>& switches) {
+  for (std::size_t i = 0; i < argv.size(); ++i) {
+    const std::string& a = argv[i];
+    if (a.rfind("--", 0) != 0 || a.size() == 2) {
+      positionals_.push_back(a);
+      continue;
+    }
+    const std::size_t eq = a.find('=');
+    if (eq != std::string::npos) {
+      flags_[a.substr(0, eq)] = a.substr(eq + 1);
+    } else if (std::find(switches.begin(), switches.end(), a) != switches.end()) {
+      flags_[a] = "true";
+    } else {
+      if (i + 1 >= argv.size()) throw UsageError("option " + a + " needs a value");
+      flags_[a] = argv[++i];
+    }
+  }
+}
+
+std::string Args::get(const std::string& flag, const std::string& fallback) const {
+  const auto it = flags_.find(flag);
+  return it == flags_.end() ? fallback : it->second;
+}
+
+std::string Args::require(const std::string& flag) const {
+  const auto it = flags_.find(flag);
+  if (it == flags_.end()) throw UsageError("missing required option " + flag);
+  return it->second;
+}
+
+double Args::getDouble(const std::string& flag, double fallback) const {
+  const auto it = flags_.find(flag);
+  if (it == flags_.end()) return fallback;
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(it->second.c_str(), &end);
+  if (it->second.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+    throw UsageError("option " + flag + " must be a finite number, got '" + it->second + "'");
+  return v;
+}
+
+void Args::requireKnown(const std::vector<std::string>& known) const {
+  for (const auto& [flag, value] : flags_)
+    if (std::find(known.begin(), known.end(), flag) == known.end()) throw UsageError("unknown option " + flag);
+}
+
+void printJson(const nlohmann::json& j) { std::cout << j.dump() << std::endl; }
+
+}  // namespace hitmap::cli

@@ -1,0 +1,43 @@
+#pragma once
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace hitmap::cli {
+
+// Bad usage (unknown flag, missing argument): exit code 2, like hitmap::Error.
+class UsageError : public std::runtime_error {
+ public:
+  explicit UsageError(const std::string& m) : std::runtime_error(m) {}
+};
+
+// Command-line arguments after the subcommand: positionals and --flag value pairs (or --flag=value).
+// Flags named in `switches` take no value. Unknown flags are refused by requireKnown().
+class Args {
+ public:
+  Args(const std::vector<std::string>& argv, const std::vector<std::string>& switches = {});
+
+  const std::vector<std::string>& positionals() const { return positionals_; }
+  bool has(const std::string& flag) const { return flags_.count(flag) != 0; }
+  std::string get(const std::string& flag, const std::string& fallback = "") const;
+  std::string require(const std::string& flag) const;
+  double getDouble(const std::string& flag, double fallback) const;
+  void requireKnown(const std::vector<std::string>& known) const;
+
+ private:
+  std::vector<std::string> positionals_;
+  std::map<std::string, std::string> flags_;
+};
+
+// Prints the command's result: the JSON object as the last line on stdout.
+void printJson(const nlohmann::json& j);
+
+using Command = int (*)(const std::vector<std::string>& args);
+
+// Subcommands, defined in their own files.
+int worldCommand(const std::vector<std::string>& args);
+
+}  // namespace hitmap::cli

@@ -1,0 +1,87 @@
+// `hitmap world info` and `hitmap world render`.
+#include <filesystem>
+#include <iostream>
+
+#include "CliSupport.h"
+#include "hitmap/common/Error.h"
+#include "hitmap/world/WorldLoader.h"
+#include "hitmap/world/WorldRenderer.h"
+
+namespace hitmap::cli {
+
+namespace {
+
+const char* kWorldUsage =
+    "usage: hitmap world info WORLD [--cell-size M]\n"
+    "       hitmap world render WORLD --out FILE.png [--pixels-per-m P] [--cell-size M]\n"
+    "--cell-size sets the size of a Moving AI map cell (same as WORLD?cell_size=M).\n";
+
+// WORLD with --cell-size folded into its options.
+std::string worldUri(const Args& args) {
+  if (args.positionals().size() != 2) throw UsageError("expected one WORLD argument\n" + std::string(kWorldUsage));
+  std::string uri = args.positionals()[1];
+  if (args.has("--cell-size")) {
+    const double cell = args.getDouble("--cell-size", 1.0);
+    uri += (uri.find('?') == std::string::npos ? "?" : "&") + std::string("cell_size=") + std::to_string(cell);
+  }
+  return uri;
+}
+
+nlohmann::json describe(const world::World& w) {
+  const Bounds2 b = w.bounds();
+  nlohmann::json queries = nlohmann::json::array();
+  const std::size_t blocked = w.blockedCellCount();
+  return {{"name", w.name()},
+          {"source", w.source()},
+          {"bounds", {{"min_x", b.min_x}, {"max_x", b.max_x}, {"min_y", b.min_y}, {"max_y", b.max_y}}},
+          {"resolution", w.resolution()},
+          {"size_x", w.sizeX()},
+          {"size_y", w.sizeY()},
+          {"cells", w.cellCount()},
+          {"blocked_cells", blocked},
+          {"free_cells", w.cellCount() - blocked},
+          {"void_cells", w.voidCellCount()},
+          {"step_max_m", w.stepMax()},
+          {"min_ground_m", w.minGround()},
+          {"max_top_m", w.maxTop()},
+          {"queries", w.queries().size()},
+          {"memory_bytes", w.memoryBytes()},
+          {"warnings", w.warnings()}};
+}
+
+}  // namespace
+
+int worldCommand(const std::vector<std::string>& argv) {
+  const Args args(argv);
+  if (args.positionals().empty() || args.has("--help")) {
+    std::cout << kWorldUsage;
+    return args.has("--help") ? 0 : 2;
+  }
+  const std::string& verb = args.positionals()[0];
+  if (verb == "info") {
+    args.requireKnown({"--cell-size"});
+    const world::World w = world::loadWorld(worldUri(args));
+    for (const auto& warning : w.warnings()) std::cerr << "warning: " << warning << "\n";
+    printJson(describe(w));
+    return 0;
+  }
+  if (verb == "render") {
+    args.requireKnown({"--cell-size", "--out", "--pixels-per-m"});
+    const std::string out = args.require("--out");
+    const double ppm = args.getDouble("--pixels-per-m", 20.0);
+    if (!(ppm > 0.0)) throw UsageError("--pixels-per-m must be positive");
+    const world::World w = world::loadWorld(worldUri(args));
+    for (const auto& warning : w.warnings()) std::cerr << "warning: " << warning << "\n";
+    const auto parent = std::filesystem::path(out).parent_path();
+    if (!parent.empty() && !std::filesystem::is_directory(parent))
+      throw Error(out + ": output directory does not exist");
+    world::renderWorldPng(w, out, ppm);
+    nlohmann::json j = describe(w);
+    j["png"] = out;
+    printJson(j);
+    return 0;
+  }
+  throw UsageError("unknown world verb '" + verb + "'\n" + kWorldUsage);
+}
+
+}  // namespace hitmap::cli

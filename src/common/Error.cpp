@@ -1,0 +1,11 @@
+#include "hitmap/common/Error.h"
+
+namespace hitmap {
+
+std::string fileError(const std::string& file, const std::string& what) { return file + ": " + what; }
+
+std::string fileError(const std::string& file, int line, const std::string& what) {
+  return file + ":" + std::to_string(line) + ": " + what;
+}
+
+}  // namespace hitmap

@@ -1,0 +1,45 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Real data lives beside the repository (../shared/data); tests skip, saying so, when it is absent.
+get_filename_component(HITMAP_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" ABSOLUTE)
+
+add_library(hitmap_test_support INTERFACE)
+target_include_directories(hitmap_test_support INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(hitmap_test_support INTERFACE
+  HITMAP_SHARED_DATA_DIR="${HITMAP_SHARED_DATA_DIR}"
+  HITMAP_CLI_PATH="$<TARGET_FILE:hitmap_cli>"
+  HITMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# One test executable per test file (test/<module>/<Name>Test.cpp), linked against the module's library.
+function(hitmap_add_tests module)
+  file(GLOB test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/*Test.cpp")
+  foreach(src IN LISTS test_sources)
+    get_filename_component(name "${src}" NAME_WE)
+    add_executable(${name} "${src}")
+    target_link_libraries(${name} PRIVATE ${ARGN} hitmap_test_support GTest::gtest GTest::gtest_main)
+    target_compile_options(${name} PRIVATE ${HITMAP_WARNING_FLAGS})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
+  endforeach()
+endfunction()
+
+hitmap_add_tests(common hitmap::common)
+hitmap_add_tests(io hitmap::io)
+hitmap_add_tests(world hitmap::world hitmap_ext_pcl hitmap_ext_octomap hitmap_ext_opencv)
+hitmap_add_tests(sim hitmap::sim)
+hitmap_add_tests(cli hitmap::common nlohmann_json::nlohmann_json)
+if(TARGET CliTest)
+  add_dependencies(CliTest hitmap_cli)
+endif()
+
+# Source layering: no #include crosses cmake/layers.txt.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME layers COMMAND ${Python3_EXECUTABLE} "${CMAKE_SOURCE_DIR}/scripts/check_layers.py" "${CMAKE_SOURCE_DIR}")
+
+# The installed package: install into a scratch prefix, then configure and build a consumer against it.
+add_test(NAME package_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+    -DWORK_DIR=${CMAKE_BINARY_DIR}/package-test -DGENERATOR=${CMAKE_GENERATOR}
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer_test.cmake")
+set_tests_properties(package_consumer PROPERTIES LABELS package TIMEOUT 600)
