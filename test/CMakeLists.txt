@@ -43,3 +43,9 @@ add_test(NAME package_consumer
     -DWORK_DIR=${CMAKE_BINARY_DIR}/package-test -DGENERATOR=${CMAKE_GENERATOR}
     -P "${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer_test.cmake")
 set_tests_properties(package_consumer PROPERTIES LABELS package TIMEOUT 600)
+
+# The CMake side of the layering: a module that links ground truth is refused at configure time.
+add_test(NAME layers_cmake
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DWORK_DIR=${CMAKE_BINARY_DIR}/layer-violation-test
+          -P "${CMAKE_CURRENT_SOURCE_DIR}/package/run_layer_violation_test.cmake")
+set_tests_properties(layers_cmake PROPERTIES LABELS package)

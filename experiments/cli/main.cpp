@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   }
   const auto it = commands.find(args[0]);
   if (it == commands.end()) {
-    std::cerr << "hitmap: unknown command '" << args[0] << "'\n" << kUsage;
+    std::cerr << "hitmap: unknown command '" << args[0] << "' (hitmap --help lists the commands)\n";
     return 2;
   }
   try {

@@ -28,8 +28,10 @@ void splitUri(const std::string& uri, std::string& path, Options& options);
 World makeScene(const std::string& name, const Options& options);
 std::vector<std::string> sceneNames();
 
-// Gazebo SDF. Options: model_path (':'-separated dirs for model://), resolution (default 0.05),
-// strict (refuse meshes/unresolved includes instead of warning), margin (m around the geometry, default 0).
+// Gazebo SDF. Options: model_path (':'-separated dirs for model://, searched before GAZEBO_MODEL_PATH,
+// SDF_PATH, <world dir>/../models, <world dir>/models), resolution (default 0.05),
+// strict (refuse meshes/unresolved includes instead of warning), margin (m around the geometry, default 0),
+// ceiling (m; shapes entirely above it are skipped with a warning, default 2.0).
 World loadSdfWorld(const std::string& path, const Options& options);
 
 // map_server YAML. Options: wall_height (m, default 1.0), unknown (blocked|free, default blocked).
@@ -44,7 +46,10 @@ std::vector<WorldQuery> loadMovingAiScenarios(const std::string& scen_path, cons
                                               double cell_size_m);
 
 // Point clouds. Options: resolution (default 0.1), ceiling (m above the local ground where points stop
-// counting as obstacles, default 1.0), min_points (per cell for ground, default 1).
+// counting as obstacles, default 1.0), min_points (per cell for ground, default 1), ground_band (m, default
+// 0.1), fill_holes (0 = off, else min non-void 8-neighbours, default 0), overhead_window (m, default 1.0;
+// 0 = off); .pcd also drop_origin (default true: points at exactly (0, 0, 0), the no-return marker, are
+// dropped). Algorithm: HeightFieldBuilder.h.
 World loadPcdWorld(const std::string& path, const Options& options);
 World loadOctomapWorld(const std::string& path, const Options& options);
 

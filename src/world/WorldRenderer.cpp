@@ -42,8 +42,8 @@ void drawWorld(const World& world, io::TopDownCanvas& canvas) {
       } else {
         const cv::Scalar c = io::heightColour(0.25 + 0.75 * (world.ground(ix, iy) - g_lo) / g_span);
         // Open floor: a light tint of the height colour, so obstacles stand out.
-        out = cv::Vec3b(static_cast<uchar>(155 + 0.4 * c[0]), static_cast<uchar>(155 + 0.4 * c[1]),
-                        static_cast<uchar>(155 + 0.4 * c[2]));
+        out = cv::Vec3b(cv::saturate_cast<uchar>(155 + 0.4 * c[0]), cv::saturate_cast<uchar>(155 + 0.4 * c[1]),
+                        cv::saturate_cast<uchar>(155 + 0.4 * c[2]));
       }
     }
   }

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds (warnings as errors) and runs the whole test suite with ctest.
+# Usage: scripts/test.sh [--sanitize]   (--sanitize: AddressSanitizer + UBSan build in build-asan/)
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+"$root/scripts/install-deps.sh"
+
+build_dir="$root/build"
+extra=(-DHITMAP_WERROR=ON)
+if [[ "${1:-}" == "--sanitize" ]]; then
+  build_dir="$root/build-asan"
+  extra+=(-DHITMAP_SANITIZE=ON -DHITMAP_BUILD_BENCHMARKS=OFF)
+  export HITMAP_BUILD_TYPE=RelWithDebInfo
+fi
+mkdir -p "$build_dir"
+"$root/scripts/build.sh" "$build_dir" "${extra[@]}"
+cd "$build_dir"
+ctest --output-on-failure -j "${HITMAP_JOBS:-$(nproc)}" --timeout 600

@@ -1,0 +1,1 @@
+int layerViolationProbe() { return 0; }
