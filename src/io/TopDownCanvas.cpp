@@ -11,10 +11,13 @@
 
 namespace hitmap::io {
 
-TopDownCanvas::TopDownCanvas(const Bounds2& area, double pixels_per_m, int max_side_px, int margin_px)
+TopDownCanvas::TopDownCanvas(const Bounds2& area, double pixels_per_m, int max_side_px, int margin_px,
+                             int min_side_px)
     : area_(area), ppm_(pixels_per_m), margin_(margin_px) {
   const double longest = std::max(area.sizeX(), area.sizeY());
   if (!(longest > 0.0)) throw Error("TopDownCanvas: empty area");
+  if (!(ppm_ > 0.0) || min_side_px > max_side_px) throw Error("TopDownCanvas: bad pixel scale");
+  if (longest * ppm_ < min_side_px) ppm_ = min_side_px / longest;
   if (longest * ppm_ > max_side_px) ppm_ = max_side_px / longest;
   const int w = static_cast<int>(std::ceil(area.sizeX() * ppm_)) + 2 * margin_;
   const int h = static_cast<int>(std::ceil(area.sizeY() * ppm_)) + 2 * margin_;
@@ -64,9 +67,18 @@ void TopDownCanvas::drawScaleBar() {
               cv::LINE_AA);
 }
 
-void TopDownCanvas::drawTitle(const std::string& text) {
-  cv::putText(image_, text, cv::Point(margin_, margin_ / 2 + 5), cv::FONT_HERSHEY_SIMPLEX, 0.55,
-              cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+void TopDownCanvas::drawTitle(const std::string& line1, const std::string& line2) {
+  const double width = image_.cols - 2.0 * margin_ / 4;
+  auto put = [&](const std::string& text, int baseline_y) {
+    double scale = 0.45;
+    int base = 0;
+    const cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &base);
+    if (size.width > width) scale *= width / size.width;
+    cv::putText(image_, text, cv::Point(margin_ / 4, baseline_y), cv::FONT_HERSHEY_SIMPLEX, scale,
+                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  };
+  put(line1, line2.empty() ? margin_ / 2 + 5 : margin_ / 2 - 3);
+  if (!line2.empty()) put(line2, margin_ / 2 + 13);
 }
 
 void TopDownCanvas::writePng(const std::string& path) const {

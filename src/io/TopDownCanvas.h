@@ -11,8 +11,10 @@ namespace hitmap::io {
 // Used for world renders and, later, for the map pictures of runs. Pixels are BGR.
 class TopDownCanvas {
  public:
-  // pixels_per_m is lowered if needed so that the longer side stays within max_side_px.
-  TopDownCanvas(const Bounds2& area, double pixels_per_m, int max_side_px = 4000, int margin_px = 40);
+  // pixels_per_m is raised or lowered if needed so that the longer side of the area spans between
+  // min_side_px and max_side_px pixels (small worlds stay readable, huge ones stay bounded).
+  TopDownCanvas(const Bounds2& area, double pixels_per_m, int max_side_px = 4000, int margin_px = 40,
+                int min_side_px = 600);
 
   cv::Mat& image() { return image_; }
   const cv::Mat& image() const { return image_; }
@@ -26,7 +28,8 @@ class TopDownCanvas {
   void drawMarker(const Vec2& p, const cv::Scalar& bgr, const std::string& label);
   // A scale bar of a round length in the lower-left margin, labelled in metres.
   void drawScaleBar();
-  void drawTitle(const std::string& text);
+  // Up to two lines of text in the top margin; a long line is shrunk to fit the picture's width.
+  void drawTitle(const std::string& line1, const std::string& line2 = "");
   // Writes the PNG atomically; throws hitmap::Error naming the path on failure.
   void writePng(const std::string& path) const;
 

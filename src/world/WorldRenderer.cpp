@@ -53,10 +53,10 @@ void drawWorld(const World& world, io::TopDownCanvas& canvas) {
     canvas.drawMarker(world.queries().front().goal, cv::Scalar(40, 40, 220), "goal");
   }
   canvas.drawScaleBar();
-  char title[256];
-  std::snprintf(title, sizeof(title), "%s  %.1f x %.1f m  ground %.2f..%.2f m  obstacles up to %.2f m",
-                world.name().c_str(), b.sizeX(), b.sizeY(), g_lo, g_hi, h_hi);
-  canvas.drawTitle(title);
+  char details[256];
+  std::snprintf(details, sizeof(details), "%.1f x %.1f m, %.3g m cells, ground %.2f..%.2f m, obstacles up to %.2f m",
+                b.sizeX(), b.sizeY(), world.resolution(), g_lo, g_hi, h_hi);
+  canvas.drawTitle(world.name(), details);
 }
 
 void renderWorldPng(const World& world, const std::string& png_path, double pixels_per_m) {

@@ -3,19 +3,11 @@
 #include <gtest/gtest.h>
 
 #include "hitmap/common/Error.h"
+#include "support/Expect.h"
 
 using hitmap::Options;
 
-namespace {
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const hitmap::Error& e) {
-    return e.what();
-  }
-  return "";
-}
-}  // namespace
+using hitmap::test::errorOf;
 
 TEST(Options, ParsesTypedValues) {
   const Options o = Options::parse("cell_size=0.5&seed=3&strict=true&name=abc", "maze.map");

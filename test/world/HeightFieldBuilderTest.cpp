@@ -12,11 +12,14 @@
 #include "hitmap/common/Error.h"
 #include "hitmap/common/Options.h"
 #include "hitmap/common/Rng.h"
+#include "support/Expect.h"
 
 using hitmap::Vec2;
 using hitmap::Vec3;
 using hitmap::world::HeightFieldBuilder;
 using hitmap::world::World;
+
+using hitmap::test::errorOf;
 
 namespace {
 
@@ -32,14 +35,6 @@ std::pair<int, int> cellAt(double x, double y, double min_x, double min_y, doubl
   return {static_cast<int>(std::floor((x - min_x) / res)), static_cast<int>(std::floor((y - min_y) / res))};
 }
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const hitmap::Error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 }  // namespace
 

@@ -16,12 +16,17 @@
 
 #include "hitmap/common/Error.h"
 #include "hitmap/world/WorldLoader.h"
+#include "support/Expect.h"
 #include "support/SharedData.h"
 
 using hitmap::Options;
 using hitmap::world::loadMapServerWorld;
 using hitmap::world::World;
 namespace fs = std::filesystem;
+
+using hitmap::test::errorOf;
+using hitmap::test::expectContains;
+using hitmap::test::ScratchDir;
 
 namespace {
 
@@ -121,46 +126,6 @@ hitmap::Vec2 pixelCentre(const TestYaml& y, const TestPgm& pgm, int col, int row
 }
 
 // --- Temp files and error checks --------------------------------------------------------------------------
-
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::path(testing::TempDir()) /
-            ("hitmap_mapserver_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::string write(const std::string& name, const std::string& content) const {
-    std::ofstream out(file(name), std::ios::binary);
-    out << content;
-    return file(name);
-  }
-
- private:
-  fs::path path_;
-};
-
-template <typename F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const hitmap::Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a hitmap::Error";
-  return "";
-}
-
-void expectContains(const std::string& message, std::initializer_list<std::string> parts) {
-  for (const auto& part : parts)
-    EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
-}
 
 std::string pgmBytes(int w, int h, const std::vector<int>& v) {
   std::string s = "P5\n# test\n" + std::to_string(w) + " " + std::to_string(h) + "\n255\n";
@@ -265,7 +230,7 @@ TEST(MapServerLoader, WillowGarageInScaleModeWallsFromCostAtLeastFifty) {
     const double cost = 99.0 * (p - 0.196) / (0.65 - 0.196);
     if (p > 0.65 || (p >= 0.196 && cost >= 50.0)) ++walls;
   }
-  TempDir dir;
+  ScratchDir dir;
   const std::string yaml = dir.write("willow_scale.yaml", yamlFor(pgm_path, "", "scale"));
   const World w = loadMapServerWorld(yaml, Options(yaml));
   SCOPED_TRACE("walls " + std::to_string(walls));
@@ -286,7 +251,7 @@ TEST(MapServerLoader, NegateSwapsFreeAndOccupied) {
     const Px k = trinaryClass(255 - v, y);
     (k == Px::kFree ? c.free : k == Px::kOccupied ? c.occupied : c.unknown)++;
   }
-  TempDir dir;
+  ScratchDir dir;
   std::string text = yamlFor(pgm_path);
   text.replace(text.find("negate: 0"), 9, "negate: 1");
   const std::string yaml = dir.write("negated.yaml", text);
@@ -323,7 +288,7 @@ void expectCells(const World& w, const std::vector<int>& classes, bool unknown_b
 }  // namespace
 
 TEST(MapServerLoader, SmallPgmLandsOnTheRightCells) {
-  TempDir dir;
+  ScratchDir dir;
   dir.write("tiny.pgm", pgmBytes(4, 3, kPixels));
   const std::string yaml = dir.write("tiny.yaml", yamlFor("tiny.pgm"));
   const World w = loadMapServerWorld(yaml, Options(yaml));
@@ -340,7 +305,7 @@ TEST(MapServerLoader, SmallPgmLandsOnTheRightCells) {
 }
 
 TEST(MapServerLoader, AsciiPgmAnd16BitPgmReadLikeBinary) {
-  TempDir dir;
+  ScratchDir dir;
   std::string ascii = "P2\n4 3\n# comment between header fields\n255\n";
   for (int v : kPixels) ascii += std::to_string(v) + " ";
   dir.write("ascii.pgm", ascii);
@@ -359,7 +324,7 @@ TEST(MapServerLoader, AsciiPgmAnd16BitPgmReadLikeBinary) {
 }
 
 TEST(MapServerLoader, PngChannelsAreAveragedAndAlphaMeansUnknown) {
-  TempDir dir;
+  ScratchDir dir;
   cv::Mat gray(3, 4, CV_8UC1);
   for (int i = 0; i < 12; ++i) gray.at<std::uint8_t>(i / 4, i % 4) = static_cast<std::uint8_t>(kPixels[i]);
   ASSERT_TRUE(cv::imwrite(dir.file("gray.png"), gray));
@@ -384,7 +349,7 @@ TEST(MapServerLoader, PngChannelsAreAveragedAndAlphaMeansUnknown) {
 TEST(MapServerLoader, ScaleModeSplitsTheBandAtCostFifty) {
   // The band's cost 99 (p - 0.196) / 0.454 reaches 50 at p = 0.42529, between v = 146 (p 0.4275, cost 50.5,
   // wall) and v = 147 (p 0.4235, cost 49.6, floor).
-  TempDir dir;
+  ScratchDir dir;
   dir.write("scale.pgm", pgmBytes(4, 3,
                                   {146, 147, 0, 254,   //
                                    205, 90, 128, 160,  //
@@ -399,7 +364,7 @@ TEST(MapServerLoader, ScaleModeSplitsTheBandAtCostFifty) {
 }
 
 TEST(MapServerLoader, RawModeReadsOccupancyPercent) {
-  TempDir dir;
+  ScratchDir dir;
   dir.write("raw.pgm", pgmBytes(4, 3,
                                 {0, 49, 50, 100,    //
                                  101, 255, 65, 10,  //
@@ -419,7 +384,7 @@ TEST(MapServerLoader, RawModeReadsOccupancyPercent) {
 }
 
 TEST(MapServerLoader, UnknownKeysAndOriginYawAreWarnings) {
-  TempDir dir;
+  ScratchDir dir;
   dir.write("tiny.pgm", pgmBytes(4, 3, kPixels));
   std::string text = yamlFor("tiny.pgm", "frame_id: map\n");
   text.replace(text.find("0.0]"), 4, "0.5]");
@@ -434,7 +399,7 @@ TEST(MapServerLoader, UnknownKeysAndOriginYawAreWarnings) {
 // --- Bad input ----------------------------------------------------------------------------------------------
 
 TEST(MapServerLoader, YamlErrorsNameTheFileTheKeyAndTheLine) {
-  TempDir dir;
+  ScratchDir dir;
   dir.write("tiny.pgm", pgmBytes(4, 3, kPixels));
   const std::string good = yamlFor("tiny.pgm");
   auto without = [&](const std::string& key) {
@@ -494,7 +459,7 @@ TEST(MapServerLoader, YamlErrorsNameTheFileTheKeyAndTheLine) {
 }
 
 TEST(MapServerLoader, ImageErrorsNameTheImageAndTheYaml) {
-  TempDir dir;
+  ScratchDir dir;
   // Missing image: the message names the image path and the YAML line that refers to it.
   const std::string missing_yaml = dir.write("missing.yaml", yamlFor("nowhere.pgm"));
   expectContains(errorOf([&] { loadMapServerWorld(missing_yaml, Options(missing_yaml)); }),
@@ -551,7 +516,7 @@ TEST(MapServerLoader, ImageErrorsNameTheImageAndTheYaml) {
 }
 
 TEST(MapServerLoader, BadOptionsAreRefused) {
-  TempDir dir;
+  ScratchDir dir;
   dir.write("tiny.pgm", pgmBytes(4, 3, kPixels));
   const std::string yaml = dir.write("tiny.yaml", yamlFor("tiny.pgm"));
   expectContains(errorOf([&] {

@@ -12,6 +12,7 @@
 
 #include "hitmap/common/Error.h"
 #include "hitmap/world/WorldLoader.h"
+#include "support/Expect.h"
 #include "support/SharedData.h"
 
 using hitmap::Options;
@@ -21,6 +22,10 @@ using hitmap::world::loadMovingAiWorld;
 using hitmap::world::World;
 using hitmap::world::WorldQuery;
 namespace fs = std::filesystem;
+
+using hitmap::test::errorOf;
+using hitmap::test::expectContains;
+using hitmap::test::ScratchDir;
 
 namespace {
 
@@ -105,46 +110,6 @@ bool blockedAt(const World& w, const Vec2& p) {
 
 // --- Temp files and error checks --------------------------------------------------------------------------
 
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::path(testing::TempDir()) /
-            ("hitmap_movingai_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::string write(const std::string& name, const std::string& content) const {
-    std::ofstream out(file(name), std::ios::binary);
-    out << content;
-    return file(name);
-  }
-
- private:
-  fs::path path_;
-};
-
-template <typename F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const hitmap::Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a hitmap::Error";
-  return "";
-}
-
-void expectContains(const std::string& message, std::initializer_list<std::string> parts) {
-  for (const auto& part : parts)
-    EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
-}
-
 Options opts(std::initializer_list<std::pair<std::string, std::string>> kv) {
   Options o("test");
   for (const auto& [k, v] : kv) o.set(k, v);
@@ -226,7 +191,7 @@ TEST(MovingAiLoader, Maze512MatchesItsCharacters) {
 }
 
 TEST(MovingAiLoader, EveryTerrainCharacterHasItsPassability) {
-  TempDir dir;
+  ScratchDir dir;
   // Width before height is tolerated too.
   const std::string path = dir.write("terrain.map", "type octile\nwidth 7\nheight 2\nmap\n.GS@OTW\n@@@@@@.\n");
   const World w = loadMovingAiWorld(path, Options(path));
@@ -246,7 +211,7 @@ TEST(MovingAiLoader, CrlfAndTrailingBlanksLoadTheSameWorld) {
   const std::string lf = readAll(hitmap::test::sharedData(kArena));
   std::string crlf;
   for (char c : lf) crlf += c == '\n' ? std::string("  \r\n") : std::string(1, c);
-  TempDir dir;
+  ScratchDir dir;
   const std::string path = dir.write("arena_crlf.map", crlf);
   const World a = loadMovingAiWorld(hitmap::test::sharedData(kArena), Options("lf"));
   const World b = loadMovingAiWorld(path, Options(path));
@@ -333,7 +298,7 @@ TEST(MovingAiLoader, Maze512ScenariosAreFreeCellCentres) {
 // --- Bad input ----------------------------------------------------------------------------------------------
 
 TEST(MovingAiLoader, MapErrorsNameTheFileAndTheLine) {
-  TempDir dir;
+  ScratchDir dir;
   struct Case {
     std::string name, content;
     std::vector<std::string> expected;
@@ -370,7 +335,7 @@ TEST(MovingAiLoader, MapErrorsNameTheFileAndTheLine) {
 }
 
 TEST(MovingAiLoader, BadOptionsAreRefused) {
-  TempDir dir;
+  ScratchDir dir;
   const std::string path = dir.write("small.map", "type octile\nheight 2\nwidth 2\nmap\n..\n.@\n");
   expectContains(errorOf([&] {
                    loadMovingAiWorld(path, opts({{"cell_size", "1.0"}, {"resolution", "0.3"}}));
@@ -401,7 +366,7 @@ TEST(MovingAiLoader, BadOptionsAreRefused) {
 }
 
 TEST(MovingAiLoader, ScenarioErrorsNameTheFileAndTheLine) {
-  TempDir dir;
+  ScratchDir dir;
   const std::string map = dir.write("small.map", "type octile\nheight 3\nwidth 4\nmap\n....\n....\n....\n");
   const World w = loadMovingAiWorld(map, Options(map));
   const std::string good = "0\tsmall.map\t4\t3\t0\t0\t3\t2\t3.6";

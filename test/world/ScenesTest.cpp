@@ -12,6 +12,7 @@
 #include "hitmap/common/Error.h"
 #include "hitmap/common/Options.h"
 #include "hitmap/world/WorldLoader.h"
+#include "support/Expect.h"
 #include "hitmap/world/scenes/SlopesScene.h"
 
 using hitmap::Options;
@@ -19,6 +20,8 @@ using hitmap::Vec2;
 using hitmap::world::makeScene;
 using hitmap::world::sceneNames;
 using hitmap::world::World;
+
+using hitmap::test::errorOf;
 
 namespace {
 
@@ -160,16 +163,6 @@ std::vector<double> risesAlong(const World& w, const Vec2& a, const Vec2& b) {
     if (w.cellOf(p.x(), p.y(), ix, iy)) rises.push_back(w.top(ix, iy) - w.ground(ix, iy));
   }
   return rises;
-}
-
-template <typename F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const hitmap::Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 }  // namespace
