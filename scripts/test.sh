@@ -9,7 +9,8 @@ build_dir="$root/build"
 extra=(-DHITMAP_WERROR=ON)
 if [[ "${1:-}" == "--sanitize" ]]; then
   build_dir="$root/build-asan"
-  extra+=(-DHITMAP_SANITIZE=ON -DHITMAP_BUILD_BENCHMARKS=OFF)
+  # Without -Werror: GCC's -fsanitize builds report false maybe-uninitialized warnings in <regex>/<functional>.
+  extra=(-DHITMAP_SANITIZE=ON -DHITMAP_BUILD_BENCHMARKS=OFF)
   export HITMAP_BUILD_TYPE=RelWithDebInfo
 fi
 mkdir -p "$build_dir"

@@ -26,6 +26,10 @@ DiffDriveRobot::DiffDriveRobot(const world::World& world, const Pose2& start, co
     throw Error("robot: radius, velocity limits and sub-steps must be positive");
   if (!std::isfinite(start.x) || !std::isfinite(start.y) || !std::isfinite(start.yaw))
     throw Error("robot: start pose is not finite");
+  if (collidesAt(start))
+    throw Error("robot: start pose (" + std::to_string(start.x) + ", " + std::to_string(start.y) +
+                ") is in collision with " + world.name() + " (an obstacle, void or off the map within " +
+                std::to_string(params.radius_m) + " m)");
 }
 
 bool DiffDriveRobot::collidesAt(const Pose2& pose) const {
@@ -38,8 +42,10 @@ DiffDriveRobot::MoveResult DiffDriveRobot::move(double v_mps, double w_rps, doub
     throw Error("robot: command (v, w, dt) must be finite with dt >= 0");
   const double v = std::clamp(v_mps, -params_.max_linear_mps, params_.max_linear_mps);
   const double w = std::clamp(w_rps, -params_.max_angular_rps, params_.max_angular_rps);
-  const int steps = std::max(1, static_cast<int>(std::ceil(std::max(std::abs(v) * dt_s / params_.max_substep_m,
-                                                                    std::abs(w) * dt_s / params_.max_substep_rad))));
+  const double substeps = std::ceil(std::max(std::abs(v) * dt_s / params_.max_substep_m,
+                                              std::abs(w) * dt_s / params_.max_substep_rad));
+  if (substeps > 1e7) throw Error("robot: dt " + std::to_string(dt_s) + " s is too long for one move");
+  const int steps = std::max(1, static_cast<int>(substeps));
   const double h = dt_s / steps;
   const Pose2 start = pose_;
   for (int i = 0; i < steps; ++i) {

@@ -11,7 +11,7 @@ namespace hitmap::sim {
 // (v, w). Commands are clamped to the velocity limits and integrated exactly (constant twist arcs) in
 // sub-steps no longer than max_substep_m; before each sub-step the footprint is checked against the
 // world. A sub-step that would collide is not taken: the robot stops at the last free pose and the
-// move reports the collision (an episode ends there as a failure).
+// move reports the collision (an episode ends there as a failure). A start pose in collision is refused.
 class DiffDriveRobot {
  public:
   struct Params {

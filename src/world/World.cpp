@@ -170,15 +170,15 @@ RayHit World::castRay(const Vec3& origin_W, const Vec3& direction_W, double max_
   const double inf = std::numeric_limits<double>::infinity();
   const int step_x = d.x() > 0.0 ? 1 : -1;
   const int step_y = d.y() > 0.0 ? 1 : -1;
-  const double cell_x0 = min_x_ + ix * resolution_;
-  const double cell_y0 = min_y_ + iy * resolution_;
-  double t_max_x = d.x() != 0.0 ? ((d.x() > 0 ? cell_x0 + resolution_ : cell_x0) - origin_W.x()) / d.x() : inf;
-  double t_max_y = d.y() != 0.0 ? ((d.y() > 0 ? cell_y0 + resolution_ : cell_y0) - origin_W.y()) / d.y() : inf;
-  const double t_delta_x = d.x() != 0.0 ? resolution_ / std::abs(d.x()) : inf;
-  const double t_delta_y = d.y() != 0.0 ? resolution_ / std::abs(d.y()) : inf;
+  // Grid-line distances come from the cell index at every step (not accumulated), written exactly as
+  // HeightFieldRayCaster writes them, so both walks step alike where a ray passes through a cell corner.
+  auto lineX = [&](int i) { return (min_x_ + i * resolution_ - origin_W.x()) / d.x(); };
+  auto lineY = [&](int i) { return (min_y_ + i * resolution_ - origin_W.y()) / d.y(); };
 
   double t_enter = 0.0;
   while (t_enter <= max_range_m) {
+    const double t_max_x = d.x() != 0.0 ? lineX(step_x > 0 ? ix + 1 : ix) : inf;
+    const double t_max_y = d.y() != 0.0 ? lineY(step_y > 0 ? iy + 1 : iy) : inf;
     const double t_exit = std::min({t_max_x, t_max_y, max_range_m});
     const float h = top(ix, iy);
     if (!std::isnan(h)) {
@@ -201,11 +201,9 @@ RayHit World::castRay(const Vec3& origin_W, const Vec3& direction_W, double max_
     if (t_max_x < t_max_y) {
       ix += step_x;
       t_enter = t_max_x;
-      t_max_x += t_delta_x;
     } else {
       iy += step_y;
       t_enter = t_max_y;
-      t_max_y += t_delta_y;
     }
     if (!isInside(ix, iy)) break;
   }
