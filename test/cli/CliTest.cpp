@@ -1,6 +1,9 @@
 // The `hitmap` command line: exit codes, last-line JSON, world info against values computed independently
 // from the files, and one clear stderr line for every kind of bad input (DESIGN.md section 8).
 #include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
 
 #include <filesystem>
 #include <fstream>
@@ -146,6 +149,51 @@ TEST(Cli, SdfInfoMatchesOuterWallExtents) {
   expectBadInput({"world", "info",
                   sharedData("sdf/turtlebot3_dqn_stages/worlds/turtlebot3_dqn_stage1.world") + "?strict=true"},
                  "Ground Plane");
+}
+
+TEST(Cli, PointCloudInfoMatchesCloudMinMax) {
+  HITMAP_REQUIRE_SHARED_DATA("clouds/outdoor_velodyne/251370668.pcd");
+  // The scan's x/y extent through PCL (points at exactly (0, 0, 0) are the scanner's no-return marker and
+  // are dropped by the loader); bounds start at the minimum and end within one 0.1 m cell past the maximum.
+  const std::string pcd = sharedData("clouds/outdoor_velodyne/251370668.pcd");
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  ASSERT_EQ(pcl::io::loadPCDFile(pcd, cloud), 0);
+  double min_x = 1e9, max_x = -1e9, min_y = 1e9, max_y = -1e9;
+  for (const auto& p : cloud.points) {
+    if (!std::isfinite(p.x) || (p.x == 0.0f && p.y == 0.0f && p.z == 0.0f)) continue;
+    min_x = std::min<double>(min_x, p.x);
+    max_x = std::max<double>(max_x, p.x);
+    min_y = std::min<double>(min_y, p.y);
+    max_y = std::max<double>(max_y, p.y);
+  }
+  json j = infoOf({"world", "info", pcd});
+  EXPECT_NEAR(j["bounds"]["min_x"].get<double>(), min_x, 1e-6);
+  EXPECT_NEAR(j["bounds"]["min_y"].get<double>(), min_y, 1e-6);
+  EXPECT_NEAR(j["bounds"]["max_x"].get<double>(), max_x, 0.1);
+  EXPECT_NEAR(j["bounds"]["max_y"].get<double>(), max_y, 0.1);
+  EXPECT_EQ(j["cells"].get<long>(), j["size_x"].get<long>() * j["size_y"].get<long>());
+
+  HITMAP_REQUIRE_SHARED_DATA("clouds/fr079/geb079.bt");
+  // The octree's occupied leaves (their cubes, not just centres) give the extent.
+  const std::string bt = sharedData("clouds/fr079/geb079.bt");
+  octomap::OcTree tree(0.1);
+  ASSERT_TRUE(tree.readBinary(bt));
+  min_x = min_y = 1e9;
+  max_x = max_y = -1e9;
+  for (auto it = tree.begin_leafs(); it != tree.end_leafs(); ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    const double h = 0.5 * it.getSize();
+    min_x = std::min(min_x, it.getX() - h);
+    max_x = std::max(max_x, it.getX() + h);
+    min_y = std::min(min_y, it.getY() - h);
+    max_y = std::max(max_y, it.getY() + h);
+  }
+  j = infoOf({"world", "info", bt});
+  EXPECT_NEAR(j["bounds"]["min_x"].get<double>(), min_x, 1e-6);
+  EXPECT_NEAR(j["bounds"]["min_y"].get<double>(), min_y, 1e-6);
+  EXPECT_NEAR(j["bounds"]["max_x"].get<double>(), max_x, 0.1);
+  EXPECT_NEAR(j["bounds"]["max_y"].get<double>(), max_y, 0.1);
+  EXPECT_GT(j["void_cells"].get<long>(), 0);
 }
 
 TEST(Cli, RenderWritesPng) {
