@@ -82,52 +82,6 @@ void expectSameHit(const RayHit& expected, const RayHit& actual) {
   EXPECT_NEAR((expected.point_W - actual.point_W).norm(), 0.0, 1e-9);
 }
 
-// World::castRay's cell walk with the grid-line distances computed from the cell index at every step
-// instead of accumulated. World::castRay accumulates, so on a ray that passes exactly through a cell
-// corner the two may step into different (equally touched) cells; this variant is what the fast caster
-// reproduces bit for bit.
-RayHit castRayByIndex(const World& w, const Vec3& o, const Vec3& direction, double max_range) {
-  RayHit result;
-  const Vec3 d = direction / direction.norm();
-  int ix, iy;
-  if (!w.cellOf(o.x(), o.y(), ix, iy)) return result;
-  const double inf = std::numeric_limits<double>::infinity();
-  const double min_x = w.bounds().min_x, min_y = w.bounds().min_y, res = w.resolution();
-  const int step_x = d.x() > 0.0 ? 1 : -1, step_y = d.y() > 0.0 ? 1 : -1;
-  double t_enter = 0.0;
-  while (t_enter <= max_range) {
-    const double t_max_x = d.x() != 0.0 ? (min_x + (step_x > 0 ? ix + 1 : ix) * res - o.x()) / d.x() : inf;
-    const double t_max_y = d.y() != 0.0 ? (min_y + (step_y > 0 ? iy + 1 : iy) * res - o.y()) / d.y() : inf;
-    const double t_exit = std::min({t_max_x, t_max_y, max_range});
-    const float h = w.top(ix, iy);
-    if (!std::isnan(h)) {
-      double t_hit = -1.0;
-      if (o.z() + d.z() * t_enter <= h) {
-        t_hit = t_enter;
-      } else if (d.z() < 0.0) {
-        const double t_surface = (h - o.z()) / d.z();
-        if (t_surface <= t_exit) t_hit = t_surface;
-      }
-      if (t_hit >= 0.0) {
-        result.hit = true;
-        result.range_m = t_hit;
-        result.point_W = o + t_hit * d;
-        return result;
-      }
-    }
-    if (t_exit >= max_range) break;
-    if (t_max_x < t_max_y) {
-      ix += step_x;
-      t_enter = t_max_x;
-    } else {
-      iy += step_y;
-      t_enter = t_max_y;
-    }
-    if (!w.isInside(ix, iy)) break;
-  }
-  return result;
-}
-
 }  // namespace
 
 TEST(HeightFieldRayCaster, PyramidHoldsBlockMaxima) {
@@ -178,7 +132,7 @@ TEST(HeightFieldRayCaster, AgreesWithReferenceOnRandomRays) {
 }
 
 // Sensor-like rays from cell centres and corners at 45-degree and lidar-grid azimuths graze cell corners
-// exactly; the fast walk still visits the same cells as a cell-by-cell walk (bit-identical ranges).
+// exactly; the fast walk still visits the same cells as the cell-by-cell World::castRay (bit-identical ranges).
 TEST(HeightFieldRayCaster, CornerGrazingRaysMatchACellByCellWalkExactly) {
   const std::uint64_t seed = 5;
   SCOPED_TRACE("seed " + std::to_string(seed));
@@ -195,7 +149,7 @@ TEST(HeightFieldRayCaster, CornerGrazingRaysMatchACellByCellWalkExactly) {
     const double el = (rng.uniformInt(0, 31) * (41.34 / 31) - 30.67) * M_PI / 180;
     const Vec3 o(c.x(), c.y(), rng.uniform(0.0, 2.0));
     const Vec3 d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
-    const RayHit expected = castRayByIndex(w, o, d, 15.0);
+    const RayHit expected = w.castRay(o, d, 15.0);
     const RayHit actual = caster.castRay(o, d, 15.0);
     SCOPED_TRACE(describe(i, o, d, 15.0));
     ASSERT_EQ(expected.hit, actual.hit);
