@@ -42,7 +42,7 @@ add_test(NAME layers COMMAND ${Python3_EXECUTABLE} "${CMAKE_SOURCE_DIR}/scripts/
 add_test(NAME package_consumer
   COMMAND ${CMAKE_COMMAND}
     -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DBUILD_DIR=${CMAKE_BINARY_DIR}
-    -DWORK_DIR=${CMAKE_BINARY_DIR}/package-test -DGENERATOR=${CMAKE_GENERATOR}
+    -DWORK_DIR=${CMAKE_BINARY_DIR}/package-test -DGENERATOR=${CMAKE_GENERATOR} -DSANITIZE=${HITMAP_SANITIZE}
     -P "${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer_test.cmake")
 set_tests_properties(package_consumer PROPERTIES LABELS package TIMEOUT 600)
 
