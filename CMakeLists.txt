@@ -46,7 +46,7 @@ hitmap_add_module(io DIR src/io DEPS common LIBS hitmap_ext_opencv nlohmann_json
 hitmap_add_module(world DIR src/world DEPS common io
                   PRIVATE_LIBS hitmap_ext_opencv hitmap_ext_pcl hitmap_ext_octomap sdformat12::sdformat12 yaml-cpp)
 hitmap_add_module(sim DIR src/sim DEPS common io world LIBS hitmap_ext_pcl)
-hitmap_add_module(map DIR src/map DEPS common io LIBS hitmap_ext_pcl PRIVATE_LIBS hitmap_ext_opencv)
+hitmap_add_module(map DIR src/map DEPS common io LIBS hitmap_ext_pcl)
 hitmap_add_module(frontier DIR src/frontier DEPS common io map)
 
 # --- Executables, tests, benchmarks ---------------------------------------------------------------------

@@ -1,0 +1,223 @@
+#include "hitmap/map/LocalElevationMap.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include "hitmap/common/Error.h"
+
+namespace hitmap::map {
+
+namespace {
+
+constexpr int kMaxCells = 4096;        // per side (4096^2 cells of 12 bytes: 200 MB)
+constexpr double kMaxCellIndex = 1073741824.0;  // 2^30: global cell indices stay far from int overflow
+constexpr double kMaxBaseZ = 1e6;
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+void require(bool ok, const std::string& key, const std::string& what, double value) {
+  if (!ok) throw Error("LocalElevationMap: " + key + " " + what + ", got " + num(value));
+}
+
+// Origin cell on one axis for a robot at p: the window cell holding p, by the grid's own arithmetic
+// (floor((p - o * res) / res)), is n / 2. Starting from floor(p / res) - n / 2, rounding may leave it one
+// off near a cell border; one step fixes that. Within rounding of a border no origin may give exactly
+// n / 2 (one gives n / 2 - 1, the next n / 2 + 1); then the robot lies on the border of the robot cell
+// and the first origin is kept.
+int originFor(double p, double res, int n) {
+  const int half = robotCellIndex(n);
+  int o = static_cast<int>(std::floor(p / res)) - half;
+  const double k = std::floor((p - static_cast<double>(o) * res) / res);
+  if (k != half) {
+    const int o2 = o + static_cast<int>(k) - half;
+    if (std::floor((p - static_cast<double>(o2) * res) / res) == half) o = o2;
+  }
+  return o;
+}
+
+}  // namespace
+
+LocalElevationMap::LocalElevationMap() : LocalElevationMap(Params()) {}
+
+LocalElevationMap::LocalElevationMap(const Params& params) : params_(params) {
+  const Params& p = params_;
+  require(std::isfinite(p.resolution_m) && p.resolution_m > 0.0, "resolution_m", "must be finite and > 0",
+          p.resolution_m);
+  require(std::isfinite(p.size_m) && p.size_m >= 1.0, "size_m",
+          "must be finite and >= 1.0 m (a few robot widths)", p.size_m);
+  const double cells = p.size_m / p.resolution_m;
+  require(cells <= kMaxCells, "size_m", "/ resolution_m must be at most " + std::to_string(kMaxCells) + " cells",
+          cells);
+  const double whole = std::round(cells);
+  require(std::abs(cells - whole) <= 1e-6 * whole, "size_m", "must be a whole number of cells of resolution_m",
+          p.size_m);
+  require(whole >= 3.0, "size_m", "must span at least 3 cells of resolution_m", p.size_m);
+  require(std::isfinite(p.band_below_m) && p.band_below_m >= 0.0, "band_below_m", "must be finite and >= 0",
+          p.band_below_m);
+  require(std::isfinite(p.band_above_m) && p.band_above_m >= 0.0, "band_above_m", "must be finite and >= 0",
+          p.band_above_m);
+  require(std::isfinite(p.mahalanobis_threshold) && p.mahalanobis_threshold > 0.0, "mahalanobis_threshold",
+          "must be finite and > 0", p.mahalanobis_threshold);
+  // A float floor: a zero cell variance would make the Kalman gain 0 / 0.
+  require(std::isfinite(p.min_variance_m2) && p.min_variance_m2 >= 1e-12, "min_variance_m2",
+          "must be finite and >= 1e-12 (> 0 in float)", p.min_variance_m2);
+  require(std::isfinite(p.max_variance_m2) && p.max_variance_m2 >= p.min_variance_m2 &&
+              p.max_variance_m2 <= std::numeric_limits<float>::max(),
+          "max_variance_m2", "must be finite, a float and >= min_variance_m2", p.max_variance_m2);
+  require(std::isfinite(p.noise_a_m) && p.noise_a_m >= 0.0, "noise_a_m", "must be finite and >= 0", p.noise_a_m);
+  require(std::isfinite(p.noise_b_per_m) && p.noise_b_per_m >= 0.0, "noise_b_per_m", "must be finite and >= 0",
+          p.noise_b_per_m);
+
+  n_ = static_cast<int>(whole);
+  fusion_.gate_sq = static_cast<float>(p.mahalanobis_threshold * p.mahalanobis_threshold);
+  fusion_.min_variance_m2 = static_cast<float>(p.min_variance_m2);
+  fusion_.max_variance_m2 = static_cast<float>(p.max_variance_m2);
+  fusion_.noise_a_m = static_cast<float>(p.noise_a_m);
+  fusion_.noise_b_per_m = static_cast<float>(p.noise_b_per_m);
+  grid_.size = n_;
+  grid_.resolution_m = p.resolution_m;
+  cells_.assign(static_cast<std::size_t>(n_) * n_, HeightCell{});
+  cells_.shrink_to_fit();
+
+  // Centred on the O origin; nothing to clear yet.
+  origin_cell_ = Vec2i(originFor(0.0, p.resolution_m, n_), originFor(0.0, p.resolution_m, n_));
+  start_x_ = floorMod(origin_cell_.x(), n_);
+  start_y_ = floorMod(origin_cell_.y(), n_);
+  grid_.origin_O = origin_cell_.cast<double>() * p.resolution_m;
+}
+
+void LocalElevationMap::moveTo(const Vec2& p_O) {
+  const double res = params_.resolution_m;
+  if (!p_O.allFinite() || std::abs(p_O.x() / res) >= kMaxCellIndex || std::abs(p_O.y() / res) >= kMaxCellIndex)
+    throw Error("LocalElevationMap::moveTo: position (" + num(p_O.x()) + ", " + num(p_O.y()) +
+                ") is not finite or too far from the odometry origin");
+  const Vec2i next(originFor(p_O.x(), res, n_), originFor(p_O.y(), res, n_));
+  const std::int64_t dx = static_cast<std::int64_t>(next.x()) - origin_cell_.x();
+  const std::int64_t dy = static_cast<std::int64_t>(next.y()) - origin_cell_.y();
+  if (dx == 0 && dy == 0) return;
+
+  if (std::abs(dx) >= n_ || std::abs(dy) >= n_) {
+    clear();
+  } else {
+    // A cell that leaves shares its slot with the one that enters (global g and g +- n): clearing the slots
+    // of the leaving columns and rows is all a scroll needs.
+    const std::int64_t ox = origin_cell_.x(), oy = origin_cell_.y();
+    for (std::int64_t k = 0; k < std::abs(dx); ++k)
+      clearColumn(floorMod(dx > 0 ? ox + k : ox + n_ - 1 - k, n_));
+    for (std::int64_t k = 0; k < std::abs(dy); ++k)
+      clearRow(floorMod(dy > 0 ? oy + k : oy + n_ - 1 - k, n_));
+  }
+  origin_cell_ = next;
+  start_x_ = floorMod(origin_cell_.x(), n_);
+  start_y_ = floorMod(origin_cell_.y(), n_);
+  grid_.origin_O = origin_cell_.cast<double>() * res;
+}
+
+IntegrationStats LocalElevationMap::integrate(const pcl::PointCloud<pcl::PointXYZ>& cloud_S, const Iso3& T_O_S,
+                                              double base_z_O) {
+  if (!T_O_S.matrix().allFinite()) throw Error("LocalElevationMap::integrate: T_O_S is not finite");
+  if (!std::isfinite(base_z_O) || std::abs(base_z_O) > kMaxBaseZ)
+    throw Error("LocalElevationMap::integrate: base_z_O must be finite and within +-1e6 m, got " + num(base_z_O));
+
+  IntegrationStats stats;
+  stats.points_in = cloud_S.size();
+  const Eigen::Matrix3d R = T_O_S.linear();
+  const Vec3 t = T_O_S.translation();
+  const double z_lo = base_z_O - params_.band_below_m;
+  const double z_hi = base_z_O + params_.band_above_m;
+  const WindowGrid grid = grid_;
+  // Counters as locals (the compiler keeps them in registers); copied out at the end.
+  std::size_t non_finite = 0, outside_window = 0, outside_band = 0;
+  std::size_t initialized = 0, fused = 0, replaced = 0, rejected = 0;
+
+  for (const pcl::PointXYZ& pt : cloud_S.points) {
+    if (!(std::isfinite(pt.x) && std::isfinite(pt.y) && std::isfinite(pt.z))) {
+      ++non_finite;
+      continue;
+    }
+    const Vec3 p_S(pt.x, pt.y, pt.z);
+    const Vec3 p_O = R * p_S + t;
+    int ix, iy;
+    if (!grid.cellOf(p_O.head<2>(), ix, iy)) {
+      ++outside_window;
+      continue;
+    }
+    if (!(p_O.z() >= z_lo && p_O.z() <= z_hi)) {
+      ++outside_band;
+      continue;
+    }
+    const float v = pointVariance(static_cast<float>(p_S.squaredNorm()), fusion_);
+    switch (fuseHeight(cells_[slot(ix, iy)], static_cast<float>(p_O.z()), v, fusion_)) {
+      case FusionOutcome::Initialized: ++initialized; break;
+      case FusionOutcome::Fused: ++fused; break;
+      case FusionOutcome::Replaced: ++replaced; break;
+      case FusionOutcome::Rejected: ++rejected; break;
+    }
+  }
+  stats.non_finite = non_finite;
+  stats.outside_window = outside_window;
+  stats.outside_band = outside_band;
+  stats.initialized = initialized;
+  stats.fused = fused;
+  stats.replaced = replaced;
+  stats.rejected = rejected;
+  return stats;
+}
+
+void LocalElevationMap::clear() { std::fill(cells_.begin(), cells_.end(), HeightCell{}); }
+
+void LocalElevationMap::clearColumn(int sx) {
+  for (int sy = 0; sy < n_; ++sy) cells_[static_cast<std::size_t>(sy) * n_ + sx] = HeightCell{};
+}
+
+void LocalElevationMap::clearRow(int sy) {
+  const auto begin = cells_.begin() + static_cast<std::ptrdiff_t>(sy) * n_;
+  std::fill(begin, begin + n_, HeightCell{});
+}
+
+const HeightCell& LocalElevationMap::cellAt(int ix, int iy) const {
+  if (!grid_.isInside(ix, iy))
+    throw Error("LocalElevationMap: cell (" + std::to_string(ix) + ", " + std::to_string(iy) +
+                ") is outside the " + std::to_string(n_) + " x " + std::to_string(n_) + " window");
+  return cells_[slot(ix, iy)];
+}
+
+float LocalElevationMap::height(int ix, int iy) const {
+  const HeightCell& c = cellAt(ix, iy);
+  return c.count > 0 ? c.height : std::numeric_limits<float>::quiet_NaN();
+}
+
+float LocalElevationMap::variance(int ix, int iy) const {
+  const HeightCell& c = cellAt(ix, iy);
+  return c.count > 0 ? c.variance : std::numeric_limits<float>::quiet_NaN();
+}
+
+void LocalElevationMap::unroll(std::vector<float>& height, std::vector<float>& variance) const {
+  const std::size_t cells = cells_.size();
+  if (height.size() != cells) height.resize(cells);
+  if (variance.size() != cells) variance.resize(cells);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int iy = 0; iy < n_; ++iy) {
+    const HeightCell* row = cells_.data() + static_cast<std::size_t>(circularIndex(iy, start_y_, n_)) * n_;
+    float* h = height.data() + static_cast<std::size_t>(iy) * n_;
+    float* v = variance.data() + static_cast<std::size_t>(iy) * n_;
+    // Window columns 0.. start in slot start_x_ and wrap at the end of the storage row.
+    for (int ix = 0, sx = start_x_; ix < n_; ++ix, sx = (sx + 1 == n_ ? 0 : sx + 1)) {
+      const HeightCell& c = row[sx];
+      const bool known = c.count > 0;
+      h[ix] = known ? c.height : nan;
+      v[ix] = known ? c.variance : nan;
+    }
+  }
+}
+
+std::size_t LocalElevationMap::memoryBytes() const { return sizeof(*this) + cells_.capacity() * sizeof(HeightCell); }
+
+}  // namespace hitmap::map
