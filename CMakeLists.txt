@@ -48,6 +48,7 @@ hitmap_add_module(world DIR src/world DEPS common io
 hitmap_add_module(sim DIR src/sim DEPS common io world LIBS hitmap_ext_pcl)
 hitmap_add_module(map DIR src/map DEPS common io LIBS hitmap_ext_pcl)
 hitmap_add_module(frontier DIR src/frontier DEPS common io map)
+hitmap_add_module(hitmap DIR src/hitmap DEPS common io map frontier)
 
 # --- Executables, tests, benchmarks ---------------------------------------------------------------------
 add_subdirectory(experiments)

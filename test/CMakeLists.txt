@@ -29,10 +29,14 @@ hitmap_add_tests(world hitmap::world hitmap_ext_pcl hitmap_ext_octomap hitmap_ex
 hitmap_add_tests(sim hitmap::sim)
 hitmap_add_tests(map hitmap::map hitmap::sim)
 hitmap_add_tests(frontier hitmap::frontier)
+hitmap_add_tests(hitmap hitmap::hitmap hitmap::sim)
 hitmap_add_tests(cli hitmap::common nlohmann_json::nlohmann_json hitmap_ext_pcl hitmap_ext_octomap)
-if(TARGET CliTest)
-  add_dependencies(CliTest hitmap_cli)
-endif()
+# Tests that run the hitmap binary need it built first.
+foreach(t CliTest SnapshotTest MappingBenchTest)
+  if(TARGET ${t})
+    add_dependencies(${t} hitmap_cli)
+  endif()
+endforeach()
 
 # Source layering: no #include crosses cmake/layers.txt.
 find_package(Python3 COMPONENTS Interpreter REQUIRED)

@@ -17,6 +17,7 @@
 #include "hitmap/sim/DepthCamera.h"
 #include "hitmap/sim/Lidar.h"
 #include "hitmap/world/HeightFieldRayCaster.h"
+#include "BenchWorld.h"
 #include "hitmap/world/World.h"
 
 using hitmap::Pose2;
@@ -31,40 +32,10 @@ namespace {
 
 constexpr std::uint64_t kSeed = 1234567;
 
-// bench_raycast's world: outer walls, about 200 boxes and pillars of 0.3-2 m and a few low walls.
-World buildWorld() {
-  World w("bench", "bench_local_map", 0.0, 0.0, 1200, 1400, 0.05);
-  Rng rng(kSeed);
-  const double sx = 60.0, sy = 70.0;
-  w.raiseRect(Vec2(sx / 2, 0.1), Vec2(sx, 0.2), 0.0, 2.0f);
-  w.raiseRect(Vec2(sx / 2, sy - 0.1), Vec2(sx, 0.2), 0.0, 2.0f);
-  w.raiseRect(Vec2(0.1, sy / 2), Vec2(0.2, sy), 0.0, 2.0f);
-  w.raiseRect(Vec2(sx - 0.1, sy / 2), Vec2(0.2, sy), 0.0, 2.0f);
-  for (int i = 0; i < 120; ++i) {
-    const Vec2 c(rng.uniform(1.0, sx - 1.0), rng.uniform(1.0, sy - 1.0));
-    w.raiseRect(c, Vec2(rng.uniform(0.3, 2.0), rng.uniform(0.3, 2.0)), rng.uniform(-M_PI, M_PI),
-                static_cast<float>(rng.uniform(0.3, 2.0)));
-  }
-  for (int i = 0; i < 80; ++i) {
-    const Vec2 c(rng.uniform(1.0, sx - 1.0), rng.uniform(1.0, sy - 1.0));
-    w.raiseDisc(c, rng.uniform(0.1, 0.4), static_cast<float>(rng.uniform(0.3, 2.0)));
-  }
-  for (int i = 0; i < 12; ++i) {
-    const Vec2 c(rng.uniform(3.0, sx - 3.0), rng.uniform(3.0, sy - 3.0));
-    w.raiseRect(c, Vec2(rng.uniform(3.0, 8.0), 0.15), rng.uniform(-M_PI, M_PI), static_cast<float>(rng.uniform(0.2, 0.4)));
-  }
-  return w;
-}
-
-std::vector<Pose2> spots() {
-  return {{10.0, 10.0, 0.3}, {30.0, 35.0, 1.2}, {50.0, 60.0, -2.0}, {15.0, 55.0, 2.8},
-          {45.0, 15.0, -0.7}, {30.0, 5.0, 1.6}, {5.0, 35.0, 0.0}, {55.0, 40.0, 3.1}};
-}
-
 // A robot drives 8 short steps (5 cm, 0.1 rad) from each spot; the spots are cleared to a 0.6 m disc.
 std::vector<Pose2> poses() {
   std::vector<Pose2> out;
-  for (const Pose2& s : spots())
+  for (const Pose2& s : hitmap::bench::benchSpots())
     for (int k = 0; k < 8; ++k)
       out.emplace_back(s.x + 0.05 * k * std::cos(s.yaw), s.y + 0.05 * k * std::sin(s.yaw), s.yaw + 0.1 * k);
   return out;
@@ -78,11 +49,8 @@ struct Recorded {
 
 const Recorded& recorded() {
   static const Recorded r = [] {
-    World world = buildWorld();
-    for (const Pose2& p : spots())
-      for (int iy = 0; iy < world.sizeY(); ++iy)
-        for (int ix = 0; ix < world.sizeX(); ++ix)
-          if ((world.cellCenter(ix, iy) - p.translation()).norm() < 0.6) world.setCell(ix, iy, 0.0f, 0.0f);
+    World world = hitmap::bench::buildBenchWorld("bench_local_map");
+    hitmap::bench::clearSpots(world, hitmap::bench::benchSpots());
     const HeightFieldRayCaster caster(world);
     const hitmap::sim::DepthCamera camera(caster, hitmap::sim::DepthCamera::Params());
     const hitmap::sim::Lidar lidar(caster, hitmap::sim::Lidar::Params());

@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "BenchWorld.h"
 #include "hitmap/common/Rng.h"
 #include "hitmap/sim/DepthCamera.h"
 #include "hitmap/sim/Lidar.h"
@@ -24,37 +25,11 @@ using hitmap::world::World;
 
 namespace {
 
-constexpr std::uint64_t kSeed = 1234567;
+constexpr std::uint64_t kSeed = hitmap::bench::kBenchSeed;
 
-// Outer walls, about 200 boxes and pillars of 0.3-2 m and a few low walls, on a flat floor at z = 0.
-World buildWorld() {
-  World w("bench", "bench_raycast", 0.0, 0.0, 1200, 1400, 0.05);
-  Rng rng(kSeed);
-  const double sx = 60.0, sy = 70.0;
-  w.raiseRect(Vec2(sx / 2, 0.1), Vec2(sx, 0.2), 0.0, 2.0f);
-  w.raiseRect(Vec2(sx / 2, sy - 0.1), Vec2(sx, 0.2), 0.0, 2.0f);
-  w.raiseRect(Vec2(0.1, sy / 2), Vec2(0.2, sy), 0.0, 2.0f);
-  w.raiseRect(Vec2(sx - 0.1, sy / 2), Vec2(0.2, sy), 0.0, 2.0f);
-  for (int i = 0; i < 120; ++i) {
-    const Vec2 c(rng.uniform(1.0, sx - 1.0), rng.uniform(1.0, sy - 1.0));
-    w.raiseRect(c, Vec2(rng.uniform(0.3, 2.0), rng.uniform(0.3, 2.0)), rng.uniform(-M_PI, M_PI),
-                static_cast<float>(rng.uniform(0.3, 2.0)));
-  }
-  for (int i = 0; i < 80; ++i) {
-    const Vec2 c(rng.uniform(1.0, sx - 1.0), rng.uniform(1.0, sy - 1.0));
-    w.raiseDisc(c, rng.uniform(0.1, 0.4), static_cast<float>(rng.uniform(0.3, 2.0)));
-  }
-  for (int i = 0; i < 12; ++i) {  // low walls, below the lidar and above the robot's step
-    const Vec2 c(rng.uniform(3.0, sx - 3.0), rng.uniform(3.0, sy - 3.0));
-    w.raiseRect(c, Vec2(rng.uniform(3.0, 8.0), 0.15), rng.uniform(-M_PI, M_PI), static_cast<float>(rng.uniform(0.2, 0.4)));
-  }
-  return w;
-}
+World buildWorld() { return hitmap::bench::buildBenchWorld("bench_raycast"); }
 
-std::vector<Pose2> poses() {
-  return {{10.0, 10.0, 0.3}, {30.0, 35.0, 1.2}, {50.0, 60.0, -2.0}, {15.0, 55.0, 2.8},
-          {45.0, 15.0, -0.7}, {30.0, 5.0, 1.6}, {5.0, 35.0, 0.0}, {55.0, 40.0, 3.1}};
-}
+std::vector<Pose2> poses() { return hitmap::bench::benchSpots(); }
 
 // The frozen scene with the robot's spots cleared (a robot stands on free floor).
 struct Scene {
@@ -62,10 +37,7 @@ struct Scene {
   std::vector<Pose2> spots = poses();
   std::unique_ptr<HeightFieldRayCaster> caster;
   Scene() {
-    for (const Pose2& p : spots)
-      for (int iy = 0; iy < world.sizeY(); ++iy)
-        for (int ix = 0; ix < world.sizeX(); ++ix)
-          if ((world.cellCenter(ix, iy) - p.translation()).norm() < 0.6) world.setCell(ix, iy, 0.0f, 0.0f);
+    hitmap::bench::clearSpots(world, spots, 0.6);
     caster = std::make_unique<HeightFieldRayCaster>(world);
   }
 };

@@ -39,5 +39,7 @@ using Command = int (*)(const std::vector<std::string>& args);
 
 // Subcommands, defined in their own files.
 int worldCommand(const std::vector<std::string>& args);
+int snapshotCommand(const std::vector<std::string>& args);
+int mappingBenchCommand(const std::vector<std::string>& args);
 
 }  // namespace hitmap::cli

@@ -16,6 +16,8 @@ const char* kUsage =
     "commands:\n"
     "  world info WORLD [--cell-size M]     load a world and print its bounds and cell counts (JSON)\n"
     "  world render WORLD --out FILE.png    top-down picture of the ground truth\n"
+    "  mapping-bench --world WORLD --out DIR  local map vs OctoMap on the same frames (JSON)\n"
+    "  snapshot --world WORLD --pose X,Y,YAW --out DIR   one sensing, the local map layers as PNG and JSON\n"
     "WORLD is a file (.world/.sdf, .yaml, .map, .pcd, .bt) or scene:NAME, optionally followed by\n"
     "?key=value&... loader parameters. 'hitmap <command> --help' for details.\n";
 
@@ -23,7 +25,8 @@ const char* kUsage =
 
 int main(int argc, char** argv) {
   using namespace hitmap::cli;
-  const std::map<std::string, Command> commands = {{"world", &worldCommand}};
+  const std::map<std::string, Command> commands = {{"world", &worldCommand}, {"snapshot", &snapshotCommand},
+                                                     {"mapping-bench", &mappingBenchCommand}};
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "--help" || args[0] == "-h") {
     std::cout << kUsage;

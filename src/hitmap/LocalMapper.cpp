@@ -1,0 +1,45 @@
+#include "hitmap/hitmap/LocalMapper.h"
+
+#include "hitmap/common/Timer.h"
+
+namespace hitmap {
+
+LocalMapper::LocalMapper(const Params& params)
+    : params_(params),
+      elevation_(params.elevation),
+      traversability_(params.traversability),
+      inflation_(params.inflation),
+      detector_(params.frontiers) {}
+
+LocalMappingTimes LocalMapper::update(const pcl::PointCloud<pcl::PointXYZ>& cloud_S, const Iso3& T_O_S,
+                                      const Pose2& T_O_B, double base_z_O) {
+  LocalMappingTimes times;
+  Timer total, stage;
+  elevation_.moveTo(T_O_B.translation());
+  last_integration_ = elevation_.integrate(cloud_S, T_O_S, base_z_O);
+  times.integrate_ms = stage.elapsedMs();
+
+  stage.reset();
+  const map::WindowGrid grid = elevation_.grid();
+  elevation_.unroll(heights_, variances_);
+  traversability_.update(grid, heights_, variances_);
+  times.traversability_ms = stage.elapsedMs();
+
+  stage.reset();
+  inflation_.update(grid, traversability_.classes());
+  times.inflation_ms = stage.elapsedMs();
+
+  stage.reset();
+  if (!grid.cellOf(T_O_B.translation(), robot_ix_, robot_iy_)) robot_ix_ = robot_iy_ = grid.size / 2;
+  detector_.update(grid, traversability_.classes(), inflation_.freeMask(), robot_ix_, robot_iy_, frontiers_);
+  times.frontiers_ms = stage.elapsedMs();
+  times.total_ms = total.elapsedMs();
+  return times;
+}
+
+std::size_t LocalMapper::memoryBytes() const {
+  return elevation_.memoryBytes() + traversability_.memoryBytes() + inflation_.memoryBytes() +
+         detector_.memoryBytes() + frontiers_.memoryBytes() + (heights_.capacity() + variances_.capacity()) * sizeof(float);
+}
+
+}  // namespace hitmap

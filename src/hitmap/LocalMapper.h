@@ -1,0 +1,70 @@
+#pragma once
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <vector>
+
+#include "hitmap/common/Pose2.h"
+#include "hitmap/frontier/FrontierDetector.h"
+#include "hitmap/map/Inflation.h"
+#include "hitmap/map/LocalElevationMap.h"
+#include "hitmap/map/Traversability.h"
+
+namespace hitmap {
+
+// Per-stage wall times of one LocalMapper::update (milliseconds).
+struct LocalMappingTimes {
+  double integrate_ms = 0.0;  // moveTo + integrate
+  double traversability_ms = 0.0;  // unroll + traversability
+  double inflation_ms = 0.0;
+  double frontiers_ms = 0.0;
+  double total_ms = 0.0;
+};
+
+// The metric half of a HiTMap frame (DESIGN 3): rolling elevation map -> traversability -> inflation ->
+// wave-front frontiers, all in the odometry frame O and in window order.
+//
+// Life cycle: built once per run from Params (each component validates its own); update() once per frame
+// with the frame's cloud and poses; the layers are read between updates. Memory is fixed after the first
+// update.
+class LocalMapper {
+ public:
+  struct Params {
+    map::LocalElevationMap::Params elevation;
+    map::Traversability::Params traversability;
+    map::Inflation::Params inflation;
+    frontier::FrontierDetector::Params frontiers;
+  };
+
+  explicit LocalMapper(const Params& params);
+
+  // cloud_S taken at T_O_S by a robot at T_O_B whose base (ground contact) is at height base_z_O.
+  LocalMappingTimes update(const pcl::PointCloud<pcl::PointXYZ>& cloud_S, const Iso3& T_O_S, const Pose2& T_O_B,
+                           double base_z_O);
+
+  const Params& params() const { return params_; }
+  const map::LocalElevationMap& elevation() const { return elevation_; }
+  const map::Traversability& traversability() const { return traversability_; }
+  const map::Inflation& inflation() const { return inflation_; }
+  const frontier::FrontierResult& frontiers() const { return frontiers_; }
+  const map::IntegrationStats& lastIntegration() const { return last_integration_; }
+  // Window cell of the robot at the last update.
+  int robotIx() const { return robot_ix_; }
+  int robotIy() const { return robot_iy_; }
+
+  std::size_t memoryBytes() const;
+
+ private:
+  Params params_;
+  map::LocalElevationMap elevation_;
+  map::Traversability traversability_;
+  map::Inflation inflation_;
+  frontier::FrontierDetector detector_;
+  frontier::FrontierResult frontiers_;
+  map::IntegrationStats last_integration_;
+  std::vector<float> heights_, variances_;
+  int robot_ix_ = 0, robot_iy_ = 0;
+};
+
+}  // namespace hitmap
