@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "CliSupport.h"
+#include "Profiles.h"
 #include "hitmap/common/Error.h"
 #include "hitmap/common/Rng.h"
 #include "hitmap/common/Timer.h"
@@ -39,33 +40,6 @@ const char* kMappingBenchUsage =
 
 constexpr double kFramePeriodS = 0.5;  // control period between frames
 constexpr double kLookaheadS = 1.5;    // the walk turns away when the arc this far ahead would collide
-
-struct Profile {
-  std::string name;
-  LocalMapper::Params mapper;
-  bool lidar = false;
-  sim::DepthCamera::Params camera;
-  sim::Lidar::Params lidar_params;
-  double target_ms = 0.0;  // issue 3 speed target for one frame (median)
-};
-
-Profile profileNamed(const std::string& name) {
-  Profile p;
-  p.name = name;
-  if (name == "sim") {
-    p.mapper.elevation.size_m = 5.0;
-    p.mapper.elevation.resolution_m = 0.1;
-    p.target_ms = 1.0;
-  } else if (name == "real") {
-    p.mapper.elevation.size_m = 15.0;
-    p.mapper.elevation.resolution_m = 0.2;
-    p.lidar = true;
-    p.target_ms = 4.0;
-  } else {
-    throw UsageError("--profile '" + name + "' is not a profile (expected sim or real)");
-  }
-  return p;
-}
 
 long integerFlag(const Args& args, const std::string& flag, long fallback, long min_value) {
   if (!args.has(flag)) return fallback;
@@ -140,7 +114,7 @@ struct Recording {
 
 // The seeded random walk: each frame draws (v, w); when the arc ahead would collide the robot turns on the
 // spot (a disc footprint cannot collide by turning) in a direction kept until the way ahead is free.
-Recording record(const world::World& world, const Profile& profile, const Pose2& start, long frames,
+Recording record(const world::World& world, const SensingProfile& profile, const Pose2& start, long frames,
                  std::uint64_t seed) {
   const world::HeightFieldRayCaster caster(world);
   std::unique_ptr<sim::DepthCamera> camera;
@@ -184,7 +158,7 @@ Recording record(const world::World& world, const Profile& profile, const Pose2&
 }
 
 // The farthest range a hit can have: a lidar's max range; a camera clips depth, so its corner ray is longer.
-double sensorMaxRange(const Profile& p) {
+double sensorMaxRange(const SensingProfile& p) {
   if (p.lidar) return p.lidar_params.max_range_m;
   const double ty = std::tan(p.camera.hfov_rad / 2), tz = std::tan(p.camera.vfov_rad / 2);
   return p.camera.max_range_m * std::sqrt(1.0 + ty * ty + tz * tz);
@@ -205,7 +179,7 @@ int mappingBenchCommand(const std::vector<std::string>& argv) {
     throw UsageError("unexpected argument '" + args.positionals()[0] + "' (hitmap mapping-bench --help)");
   const std::string uri = args.require("--world");
   const std::string out = args.require("--out");
-  const Profile profile = profileNamed(args.get("--profile", "sim"));
+  const SensingProfile profile = sensingProfile(args.get("--profile", "sim"));
   const long frames = integerFlag(args, "--frames", 200, 1);
   const auto seed = static_cast<std::uint64_t>(integerFlag(args, "--seed", 1, 0));
 

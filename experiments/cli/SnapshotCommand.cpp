@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "CliSupport.h"
+#include "Profiles.h"
 #include "hitmap/common/Error.h"
 #include "hitmap/common/Rng.h"
 #include "hitmap/common/Timer.h"
@@ -55,17 +56,12 @@ int snapshotCommand(const std::vector<std::string>& argv) {
   if (!args.positionals().empty()) throw UsageError("unexpected argument '" + args.positionals()[0] + "'");
   const std::string out = args.require("--out");
   const Pose2 pose = parsePose(args.require("--pose"));
-  const std::string profile = args.get("--profile", "sim");
-  if (profile != "sim" && profile != "real") throw UsageError("--profile must be sim or real, got '" + profile + "'");
+  const SensingProfile profile = sensingProfile(args.get("--profile", "sim"));
   const double seed = args.getDouble("--seed", 0.0);
   if (seed < 0 || seed != std::floor(seed)) throw UsageError("--seed must be a whole number >= 0");
 
   const world::World w = world::loadWorld(args.require("--world"));
-  LocalMapper::Params params;
-  if (profile == "real") {
-    params.elevation.size_m = 15.0;
-    params.elevation.resolution_m = 0.2;
-  }
+  const LocalMapper::Params& params = profile.mapper;
   if (w.collidesDisc(pose.translation(), params.inflation.robot_radius_m))
     throw Error(w.source() + ": pose (" + std::to_string(pose.x) + ", " + std::to_string(pose.y) +
                 ") is in collision or off the map for a robot of radius " +
@@ -76,10 +72,10 @@ int snapshotCommand(const std::vector<std::string>& argv) {
   Rng rng(static_cast<std::uint64_t>(seed));
   Timer sense_timer;
   sim::SensorFrame frame;
-  if (profile == "sim") {
-    sim::DepthCamera(caster, sim::DepthCamera::Params{}).capture(pose, rng, frame);
+  if (profile.lidar) {
+    sim::Lidar(caster, profile.lidar_params).capture(pose, rng, frame);
   } else {
-    sim::Lidar(caster, sim::Lidar::Params{}).capture(pose, rng, frame);
+    sim::DepthCamera(caster, profile.camera).capture(pose, rng, frame);
   }
   const double sense_ms = sense_timer.elapsedMs();
 
@@ -107,7 +103,7 @@ int snapshotCommand(const std::vector<std::string>& argv) {
                         {"target", {c.target_O.x(), c.target_O.y()}}});
   const nlohmann::json j = {
       {"world", w.name()},
-      {"profile", profile},
+      {"profile", profile.name},
       {"pose", {pose.x, pose.y, pose.yaw}},
       {"seed", static_cast<std::uint64_t>(seed)},
       {"window", {{"size_cells", g.size}, {"resolution_m", g.resolution_m}, {"origin", {g.origin_O.x(), g.origin_O.y()}}}},
