@@ -56,25 +56,7 @@ GlobalElevationMap::GlobalElevationMap(const Params& params) : params_(params) {
   require(std::isfinite(p.resolution_m) && p.resolution_m >= 1e-3, "resolution_m", "must be finite and >= 0.001 m",
           p.resolution_m);
   require(p.chunk_cells >= 1 && p.chunk_cells <= 1024, "chunk_cells", "must be in [1, 1024]", p.chunk_cells);
-  require(std::isfinite(p.band_below_m) && p.band_below_m >= 0.0, "band_below_m", "must be finite and >= 0",
-          p.band_below_m);
-  require(std::isfinite(p.band_above_m) && p.band_above_m >= 0.0, "band_above_m", "must be finite and >= 0",
-          p.band_above_m);
-  require(std::isfinite(p.mahalanobis_threshold) && p.mahalanobis_threshold > 0.0, "mahalanobis_threshold",
-          "must be finite and > 0", p.mahalanobis_threshold);
-  require(std::isfinite(p.min_variance_m2) && p.min_variance_m2 >= 1e-12, "min_variance_m2",
-          "must be finite and >= 1e-12 (> 0 in float)", p.min_variance_m2);
-  require(std::isfinite(p.max_variance_m2) && p.max_variance_m2 >= p.min_variance_m2 &&
-              p.max_variance_m2 <= std::numeric_limits<float>::max(),
-          "max_variance_m2", "must be finite, a float and >= min_variance_m2", p.max_variance_m2);
-  require(std::isfinite(p.noise_a_m) && p.noise_a_m >= 0.0, "noise_a_m", "must be finite and >= 0", p.noise_a_m);
-  require(std::isfinite(p.noise_b_per_m) && p.noise_b_per_m >= 0.0, "noise_b_per_m", "must be finite and >= 0",
-          p.noise_b_per_m);
-  fusion_.gate_sq = static_cast<float>(p.mahalanobis_threshold * p.mahalanobis_threshold);
-  fusion_.min_variance_m2 = static_cast<float>(p.min_variance_m2);
-  fusion_.max_variance_m2 = static_cast<float>(p.max_variance_m2);
-  fusion_.noise_a_m = static_cast<float>(p.noise_a_m);
-  fusion_.noise_b_per_m = static_cast<float>(p.noise_b_per_m);
+  fusion_ = makeFusionParams(p, require);
 }
 
 std::int64_t GlobalElevationMap::floorDiv(std::int64_t a) const {

@@ -33,6 +33,35 @@ struct HeightFusionParams {
   float noise_b_per_m = 0.0f;
 };
 
+// Checks the fusion fields that LocalElevationMap::Params and GlobalElevationMap::Params share (height band,
+// gate, variance clamps, noise model) and returns the per-point constants. `require(ok, key, what, value)` is
+// the caller's reporter, which throws hitmap::Error naming the map and the key.
+template <typename MapParams, typename Require>
+HeightFusionParams makeFusionParams(const MapParams& p, Require&& require) {
+  require(std::isfinite(p.band_below_m) && p.band_below_m >= 0.0, "band_below_m", "must be finite and >= 0",
+          p.band_below_m);
+  require(std::isfinite(p.band_above_m) && p.band_above_m >= 0.0, "band_above_m", "must be finite and >= 0",
+          p.band_above_m);
+  require(std::isfinite(p.mahalanobis_threshold) && p.mahalanobis_threshold > 0.0, "mahalanobis_threshold",
+          "must be finite and > 0", p.mahalanobis_threshold);
+  // A float floor: a zero cell variance would make the Kalman gain 0 / 0.
+  require(std::isfinite(p.min_variance_m2) && p.min_variance_m2 >= 1e-12, "min_variance_m2",
+          "must be finite and >= 1e-12 (> 0 in float)", p.min_variance_m2);
+  require(std::isfinite(p.max_variance_m2) && p.max_variance_m2 >= p.min_variance_m2 &&
+              p.max_variance_m2 <= std::numeric_limits<float>::max(),
+          "max_variance_m2", "must be finite, a float and >= min_variance_m2", p.max_variance_m2);
+  require(std::isfinite(p.noise_a_m) && p.noise_a_m >= 0.0, "noise_a_m", "must be finite and >= 0", p.noise_a_m);
+  require(std::isfinite(p.noise_b_per_m) && p.noise_b_per_m >= 0.0, "noise_b_per_m", "must be finite and >= 0",
+          p.noise_b_per_m);
+  HeightFusionParams f;
+  f.gate_sq = static_cast<float>(p.mahalanobis_threshold * p.mahalanobis_threshold);
+  f.min_variance_m2 = static_cast<float>(p.min_variance_m2);
+  f.max_variance_m2 = static_cast<float>(p.max_variance_m2);
+  f.noise_a_m = static_cast<float>(p.noise_a_m);
+  f.noise_b_per_m = static_cast<float>(p.noise_b_per_m);
+  return f;
+}
+
 // Height variance of a point at range_sq (squared distance from the sensor, m^2): sigma = a + b * range^2,
 // clamped to [min, max]. NaN-safe: a NaN range gives max (never reached for filtered points).
 inline float pointVariance(float range_sq, const HeightFusionParams& p) {

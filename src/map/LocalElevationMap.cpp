@@ -59,28 +59,9 @@ LocalElevationMap::LocalElevationMap(const Params& params) : params_(params) {
   require(std::abs(cells - whole) <= 1e-6 * whole, "size_m", "must be a whole number of cells of resolution_m",
           p.size_m);
   require(whole >= 3.0, "size_m", "must span at least 3 cells of resolution_m", p.size_m);
-  require(std::isfinite(p.band_below_m) && p.band_below_m >= 0.0, "band_below_m", "must be finite and >= 0",
-          p.band_below_m);
-  require(std::isfinite(p.band_above_m) && p.band_above_m >= 0.0, "band_above_m", "must be finite and >= 0",
-          p.band_above_m);
-  require(std::isfinite(p.mahalanobis_threshold) && p.mahalanobis_threshold > 0.0, "mahalanobis_threshold",
-          "must be finite and > 0", p.mahalanobis_threshold);
-  // A float floor: a zero cell variance would make the Kalman gain 0 / 0.
-  require(std::isfinite(p.min_variance_m2) && p.min_variance_m2 >= 1e-12, "min_variance_m2",
-          "must be finite and >= 1e-12 (> 0 in float)", p.min_variance_m2);
-  require(std::isfinite(p.max_variance_m2) && p.max_variance_m2 >= p.min_variance_m2 &&
-              p.max_variance_m2 <= std::numeric_limits<float>::max(),
-          "max_variance_m2", "must be finite, a float and >= min_variance_m2", p.max_variance_m2);
-  require(std::isfinite(p.noise_a_m) && p.noise_a_m >= 0.0, "noise_a_m", "must be finite and >= 0", p.noise_a_m);
-  require(std::isfinite(p.noise_b_per_m) && p.noise_b_per_m >= 0.0, "noise_b_per_m", "must be finite and >= 0",
-          p.noise_b_per_m);
+  fusion_ = makeFusionParams(p, require);
 
   n_ = static_cast<int>(whole);
-  fusion_.gate_sq = static_cast<float>(p.mahalanobis_threshold * p.mahalanobis_threshold);
-  fusion_.min_variance_m2 = static_cast<float>(p.min_variance_m2);
-  fusion_.max_variance_m2 = static_cast<float>(p.max_variance_m2);
-  fusion_.noise_a_m = static_cast<float>(p.noise_a_m);
-  fusion_.noise_b_per_m = static_cast<float>(p.noise_b_per_m);
   grid_.size = n_;
   grid_.resolution_m = p.resolution_m;
   cells_.assign(static_cast<std::size_t>(n_) * n_, HeightCell{});
