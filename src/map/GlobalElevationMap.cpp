@@ -175,52 +175,42 @@ IntegrationStats GlobalElevationMap::integrate(const pcl::PointCloud<pcl::PointX
 
   IntegrationStats stats;
   stats.points_in = cloud_S.size();
-  const Eigen::Matrix3d R = T_O_S.linear();
-  const Vec3 t = T_O_S.translation();
-  const double z_lo = base_z_O - params_.band_below_m;
-  const double z_hi = base_z_O + params_.band_above_m;
   const double res = params_.resolution_m;
-  std::size_t non_finite = 0, outside_window = 0, outside_band = 0;
   std::size_t initialized = 0, fused = 0, replaced = 0, rejected = 0;
 
   // Stage 1: the frame's points fused per cell among themselves (the frame's observations).
-  for (const pcl::PointXYZ& pt : cloud_S.points) {
-    if (!(std::isfinite(pt.x) && std::isfinite(pt.y) && std::isfinite(pt.z))) {
-      ++non_finite;
-      continue;
-    }
-    const Vec3 p_S(pt.x, pt.y, pt.z);
-    const Vec3 p_O = R * p_S + t;
-    // Same cell arithmetic as WindowGrid::cellOf with a whole-cell origin: floor(x / res).
-    const double fx = std::floor(p_O.x() / res), fy = std::floor(p_O.y() / res);
-    if (!(std::abs(fx) < kMaxCellIndex && std::abs(fy) < kMaxCellIndex)) {
-      ++outside_window;
-      continue;
-    }
-    if (!(p_O.z() >= z_lo && p_O.z() <= z_hi)) {
-      ++outside_band;
-      continue;
-    }
-    const std::int64_t cx = static_cast<std::int64_t>(fx), cy = static_cast<std::int64_t>(fy);
-    Cell& cell = touch(cx, cy);
-    if (cell.stamp != frame_) {
-      cell.stamp = frame_;
-      cell.scratch = static_cast<std::uint32_t>(scratch_.size());
-      Scratch s;
-      s.cell = &cell;
-      s.cx = cx;
-      s.cy = cy;
-      scratch_.push_back(s);
-    }
-    Scratch& s = scratch_[cell.scratch];
-    const float v = pointVariance(static_cast<float>(p_S.squaredNorm()), fusion_);
-    switch (fuseHeight(s.h, static_cast<float>(p_O.z()), v, fusion_)) {
-      case FusionOutcome::Initialized: break;  // decided in stage 2
-      case FusionOutcome::Fused: ++s.first_fused; break;
-      case FusionOutcome::Replaced: ++s.first_replaced; break;
-      case FusionOutcome::Rejected: ++rejected; break;
-    }
-  }
+  struct CellKey {
+    std::int64_t cx = 0, cy = 0;
+  };
+  const DroppedPoints dropped = forEachPointInBand<CellKey>(
+      cloud_S, T_O_S, base_z_O - params_.band_below_m, base_z_O + params_.band_above_m,
+      [&](const Vec3& p_O, CellKey& key) {
+        // Same cell arithmetic as WindowGrid::cellOf with a whole-cell origin: floor(x / res).
+        const double fx = std::floor(p_O.x() / res), fy = std::floor(p_O.y() / res);
+        if (!(std::abs(fx) < kMaxCellIndex && std::abs(fy) < kMaxCellIndex)) return false;
+        key = {static_cast<std::int64_t>(fx), static_cast<std::int64_t>(fy)};
+        return true;
+      },
+      [&](const CellKey& key, const Vec3& p_O, const Vec3& p_S) {
+        Cell& cell = touch(key.cx, key.cy);  // only in-band points allocate chunks
+        if (cell.stamp != frame_) {
+          cell.stamp = frame_;
+          cell.scratch = static_cast<std::uint32_t>(scratch_.size());
+          Scratch s;
+          s.cell = &cell;
+          s.cx = key.cx;
+          s.cy = key.cy;
+          scratch_.push_back(s);
+        }
+        Scratch& s = scratch_[cell.scratch];
+        const float v = pointVariance(static_cast<float>(p_S.squaredNorm()), fusion_);
+        switch (fuseHeight(s.h, static_cast<float>(p_O.z()), v, fusion_)) {
+          case FusionOutcome::Initialized: break;  // decided in stage 2
+          case FusionOutcome::Fused: ++s.first_fused; break;
+          case FusionOutcome::Replaced: ++s.first_replaced; break;
+          case FusionOutcome::Rejected: ++rejected; break;
+        }
+      });
 
   // Stage 2: each observation into its global cell, and into the current submap in the anchor frame.
   Submap& sub = submaps_[static_cast<std::size_t>(current_)];
@@ -243,9 +233,9 @@ IntegrationStats GlobalElevationMap::integrate(const pcl::PointCloud<pcl::PointX
     o.points = s.h.count;
     sub.observations.push_back(o);
   }
-  stats.non_finite = non_finite;
-  stats.outside_window = outside_window;
-  stats.outside_band = outside_band;
+  stats.non_finite = dropped.non_finite;
+  stats.outside_window = dropped.outside_map;
+  stats.outside_band = dropped.outside_band;
   stats.initialized = initialized;
   stats.fused = fused;
   stats.replaced = replaced;

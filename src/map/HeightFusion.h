@@ -1,8 +1,14 @@
 #pragma once
 
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
+
+#include "hitmap/common/Types.h"
 
 namespace hitmap::map {
 
@@ -98,6 +104,44 @@ inline FusionOutcome fuseHeight(HeightCell& cell, float z, float v, const Height
   cell.variance = var >= p.min_variance_m2 ? var : p.min_variance_m2;
   if (cell.count != std::numeric_limits<std::uint32_t>::max()) ++cell.count;
   return FusionOutcome::Fused;
+}
+
+// The point filter both elevation maps apply before fusing: each point of cloud_S goes to the map frame
+// (p_O = T_O_S * p_S); a non-finite point, one that locate(p_O, key) cannot place in the map, and one whose
+// height lies outside [z_lo, z_hi] are dropped and counted, in that order of tests; every other point is
+// handed to fuse(key, p_O, p_S), which does (and counts) the fusion. Key is the map's cell address.
+struct DroppedPoints {
+  std::size_t non_finite = 0;
+  std::size_t outside_map = 0;
+  std::size_t outside_band = 0;
+};
+
+template <typename Key, typename Locate, typename Fuse>
+DroppedPoints forEachPointInBand(const pcl::PointCloud<pcl::PointXYZ>& cloud_S, const Iso3& T_O_S, double z_lo,
+                                 double z_hi, Locate&& locate, Fuse&& fuse) {
+  const Eigen::Matrix3d R = T_O_S.linear();
+  const Vec3 t = T_O_S.translation();
+  // Counters as locals (kept in registers), returned at the end.
+  std::size_t non_finite = 0, outside_map = 0, outside_band = 0;
+  for (const pcl::PointXYZ& pt : cloud_S.points) {
+    if (!(std::isfinite(pt.x) && std::isfinite(pt.y) && std::isfinite(pt.z))) {
+      ++non_finite;
+      continue;
+    }
+    const Vec3 p_S(pt.x, pt.y, pt.z);
+    const Vec3 p_O = R * p_S + t;
+    Key key;
+    if (!locate(p_O, key)) {
+      ++outside_map;
+      continue;
+    }
+    if (!(p_O.z() >= z_lo && p_O.z() <= z_hi)) {
+      ++outside_band;
+      continue;
+    }
+    fuse(key, p_O, p_S);
+  }
+  return {non_finite, outside_map, outside_band};
 }
 
 }  // namespace hitmap::map

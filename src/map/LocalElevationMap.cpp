@@ -109,42 +109,28 @@ IntegrationStats LocalElevationMap::integrate(const pcl::PointCloud<pcl::PointXY
 
   IntegrationStats stats;
   stats.points_in = cloud_S.size();
-  const Eigen::Matrix3d R = T_O_S.linear();
-  const Vec3 t = T_O_S.translation();
-  const double z_lo = base_z_O - params_.band_below_m;
-  const double z_hi = base_z_O + params_.band_above_m;
   const WindowGrid grid = grid_;
-  // Counters as locals (the compiler keeps them in registers); copied out at the end.
-  std::size_t non_finite = 0, outside_window = 0, outside_band = 0;
   std::size_t initialized = 0, fused = 0, replaced = 0, rejected = 0;
-
-  for (const pcl::PointXYZ& pt : cloud_S.points) {
-    if (!(std::isfinite(pt.x) && std::isfinite(pt.y) && std::isfinite(pt.z))) {
-      ++non_finite;
-      continue;
-    }
-    const Vec3 p_S(pt.x, pt.y, pt.z);
-    const Vec3 p_O = R * p_S + t;
-    int ix, iy;
-    if (!grid.cellOf(p_O.head<2>(), ix, iy)) {
-      ++outside_window;
-      continue;
-    }
-    if (!(p_O.z() >= z_lo && p_O.z() <= z_hi)) {
-      ++outside_band;
-      continue;
-    }
-    const float v = pointVariance(static_cast<float>(p_S.squaredNorm()), fusion_);
-    switch (fuseHeight(cells_[slot(ix, iy)], static_cast<float>(p_O.z()), v, fusion_)) {
-      case FusionOutcome::Initialized: ++initialized; break;
-      case FusionOutcome::Fused: ++fused; break;
-      case FusionOutcome::Replaced: ++replaced; break;
-      case FusionOutcome::Rejected: ++rejected; break;
-    }
-  }
-  stats.non_finite = non_finite;
-  stats.outside_window = outside_window;
-  stats.outside_band = outside_band;
+  const DroppedPoints dropped = forEachPointInBand<std::size_t>(
+      cloud_S, T_O_S, base_z_O - params_.band_below_m, base_z_O + params_.band_above_m,
+      [&](const Vec3& p_O, std::size_t& key) {
+        int ix, iy;
+        if (!grid.cellOf(p_O.head<2>(), ix, iy)) return false;
+        key = slot(ix, iy);
+        return true;
+      },
+      [&](std::size_t key, const Vec3& p_O, const Vec3& p_S) {
+        const float v = pointVariance(static_cast<float>(p_S.squaredNorm()), fusion_);
+        switch (fuseHeight(cells_[key], static_cast<float>(p_O.z()), v, fusion_)) {
+          case FusionOutcome::Initialized: ++initialized; break;
+          case FusionOutcome::Fused: ++fused; break;
+          case FusionOutcome::Replaced: ++replaced; break;
+          case FusionOutcome::Rejected: ++rejected; break;
+        }
+      });
+  stats.non_finite = dropped.non_finite;
+  stats.outside_window = dropped.outside_map;
+  stats.outside_band = dropped.outside_band;
   stats.initialized = initialized;
   stats.fused = fused;
   stats.replaced = replaced;
