@@ -35,6 +35,9 @@ find_package(MPI COMPONENTS C REQUIRED)
 find_package(PCL 1.10 REQUIRED COMPONENTS common io)
 find_package(octomap REQUIRED)
 find_package(sdformat12 REQUIRED)
+find_package(ompl REQUIRED)   # variables only (DESIGN 7): wrapped as hitmap_ext_ompl
+find_package(fcl REQUIRED)    # imported target fcl
+find_package(Ceres REQUIRED)  # imported target Ceres::ceres
 include(cmake/HitmapDependencies.cmake)
 
 include(cmake/HitmapModules.cmake)
@@ -48,7 +51,12 @@ hitmap_add_module(world DIR src/world DEPS common io
 hitmap_add_module(sim DIR src/sim DEPS common io world LIBS hitmap_ext_pcl)
 hitmap_add_module(map DIR src/map DEPS common io LIBS hitmap_ext_pcl)
 hitmap_add_module(frontier DIR src/frontier DEPS common io map)
-hitmap_add_module(hitmap DIR src/hitmap DEPS common io map frontier)
+hitmap_add_module(roadmap DIR src/roadmap DEPS common io map frontier)
+hitmap_add_module(topology DIR src/topology DEPS common io map frontier roadmap PRIVATE_LIBS Ceres::ceres)
+hitmap_add_module(hitmap DIR src/hitmap DEPS common io map frontier roadmap topology)
+# OMPL's face (DESIGN 5.6): state spaces, validity checkers, motion validators, PlannerData export.
+hitmap_add_module(state_spaces DIR state_spaces DEPS common io map frontier roadmap topology hitmap
+                  LIBS hitmap_ext_ompl fcl)
 
 # --- Executables, tests, benchmarks ---------------------------------------------------------------------
 add_subdirectory(experiments)

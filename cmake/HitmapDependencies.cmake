@@ -19,3 +19,9 @@ if(NOT TARGET hitmap_ext_octomap)
     INTERFACE_INCLUDE_DIRECTORIES "${OCTOMAP_INCLUDE_DIRS}"
     INTERFACE_LINK_LIBRARIES "${OCTOMAP_LIBRARIES}")
 endif()
+if(NOT TARGET hitmap_ext_ompl)
+  add_library(hitmap_ext_ompl INTERFACE IMPORTED)
+  set_target_properties(hitmap_ext_ompl PROPERTIES
+    INTERFACE_INCLUDE_DIRECTORIES "${OMPL_INCLUDE_DIRS}"
+    INTERFACE_LINK_LIBRARIES "${OMPL_LIBRARIES}")
+endif()

@@ -29,7 +29,10 @@ hitmap_add_tests(world hitmap::world hitmap_ext_pcl hitmap_ext_octomap hitmap_ex
 hitmap_add_tests(sim hitmap::sim)
 hitmap_add_tests(map hitmap::map hitmap::sim)
 hitmap_add_tests(frontier hitmap::frontier)
+hitmap_add_tests(roadmap hitmap::roadmap hitmap::sim)
+hitmap_add_tests(topology hitmap::topology hitmap::sim)
 hitmap_add_tests(hitmap hitmap::hitmap hitmap::sim)
+hitmap_add_tests(state_spaces hitmap::state_spaces hitmap::sim)
 hitmap_add_tests(cli hitmap::common nlohmann_json::nlohmann_json hitmap_ext_pcl hitmap_ext_octomap)
 # Tests that run the hitmap binary need it built first.
 foreach(t CliTest SnapshotTest MappingBenchTest)
