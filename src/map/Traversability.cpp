@@ -30,6 +30,16 @@ inline double atanUnit(double x) {
 }
 inline double atanNonNegative(double t) { return t <= 1.0 ? atanUnit(t) : 0.5 * M_PI - atanUnit(1.0 / t); }
 
+// Sums over a cell's window of 1, u, v, u^2, v^2, uv, z, uz, vz, (u, v) the offset from the centre in cells.
+struct Moments {
+  double n = 0, su = 0, sv = 0, suu = 0, svv = 0, suv = 0, sz = 0, suz = 0, svz = 0;
+};
+
+struct CellFeatures {
+  bool sparse = false;  // too few valid cells, or collinear ones: the surface cannot be judged
+  double slope = 0, rough = 0, step = 0, score = 0;
+};
+
 [[noreturn]] void refuse(const std::string& what) { throw Error("Traversability: " + what); }
 
 void requireFinite(const char* name, double v, bool positive) {
@@ -61,6 +71,8 @@ Traversability::Traversability(const Params& p) : params_(p) {
     refuse("score_threshold must be finite and <= slope_weight + roughness_weight (the best score, " +
            num(p.slope_weight + p.roughness_weight) + "), got " + num(p.score_threshold));
   requireFinite("step_max_m", p.step_max_m, true);
+  if (std::isnan(p.fit_exclude_above_m) || p.fit_exclude_above_m <= 0.0)
+    refuse("fit_exclude_above_m must be > 0 (infinity: plain fit only), got " + num(p.fit_exclude_above_m));
   if (std::isnan(p.max_variance_m2) || p.max_variance_m2 <= 0.0)
     refuse("max_variance_m2 must be > 0 (infinity: no gate), got " + num(p.max_variance_m2));
 }
@@ -174,6 +186,40 @@ void Traversability::update(const WindowGrid& grid, const std::vector<float>& he
   const double w_s = params_.slope_weight, w_r = params_.roughness_weight;
   const double inv_slope_crit = 1.0 / params_.slope_crit_rad, inv_rough_crit = 1.0 / params_.roughness_crit_m;
   const double threshold = params_.score_threshold, step_max = params_.step_max_m;
+  const double exclude_above = params_.fit_exclude_above_m;
+
+  // Plane fit, roughness, step and score of one cell from its window's moments about the centre (in whole
+  // cells; n times the centred covariances give an exact integer determinant, 0 iff the cells are collinear).
+  auto judge = [&](const Moments& m, const float* up, std::ptrdiff_t row_stride) {
+    CellFeatures f;
+    const double n = m.n;
+    const double cuu = n * m.suu - m.su * m.su, cvv = n * m.svv - m.sv * m.sv, cuv = n * m.suv - m.su * m.sv;
+    const double det = cuu * cvv - cuv * cuv;
+    if (n < min_valid || det < 0.5) {
+      f.sparse = true;
+      return f;
+    }
+    const double cuz = n * m.suz - m.su * m.sz, cvz = n * m.svz - m.sv * m.sz;
+    const double inv_det = 1.0 / det;
+    const double a = (cvv * cuz - cuv * cvz) * inv_det;  // height change per cell along x
+    const double b = (cuu * cvz - cuv * cuz) * inv_det;  // ... along y
+    f.slope = atanNonNegative(std::sqrt(a * a + b * b) * inv_res);
+    const double hc = *up;
+    // The fitted plane at the centre: the window mean where the valid cells are symmetric about it.
+    f.rough = std::abs(hc - (m.sz - a * m.su - b * m.sv) / n);
+    // Neighbours from the NaN-padded copy: unknown and outside cells compare false, no branches.
+    double step = 0.0;
+    for (int dy = -1; dy <= 1; ++dy) {
+      const float* r = up + dy * row_stride;
+      for (int dx = -1; dx <= 1; ++dx) {
+        const double d = std::abs(r[dx] - hc - (a * dx + b * dy));
+        step = d > step ? d : step;  // the centre adds 0
+      }
+    }
+    f.step = step;
+    f.score = w_s * (1.0 - f.slope * inv_slope_crit) + w_r * (1.0 - f.rough * inv_rough_crit);
+    return f;
+  };
 
   for (int iy = 0; iy < n_side; ++iy) {
     if (iy + k < n_side) addRow(iy + k, 1.0);
@@ -199,46 +245,63 @@ void Traversability::update(const WindowGrid& grid, const std::vector<float>& he
       const double sz = s[6];
       const double suz = s[7] - cx * sz, svz = s[8] - cy * sz;
       // n times the centred covariances; det is an exact integer, 0 iff the valid cells are collinear.
-      const double cuu = n * suu - su * su, cvv = n * svv - sv * sv, cuv = n * suv - su * sv;
-      const double det = cuu * cvv - cuv * cuv;
-      if (n < min_valid || det < 0.5) {
+      const float* up = &padded_[static_cast<std::size_t>(iy + 1) * stride + ix + 1];
+      const double hc = *up;
+      CellFeatures f = judge({n, su, sv, suu, svv, suv, sz, suz, svz}, up, stride);
+      if (f.sparse) {
         slope_rad_[i] = roughness_m_[i] = step_m_[i] = score_[i] = kNaN;
         classes_[i] = CellClass::Unknown;
         ++counts_.unknown;
         ++counts_.sparse;
         continue;
       }
-      const double cuz = n * suz - su * sz, cvz = n * svz - sv * sz;
-      const double inv_det = 1.0 / det;
-      const double a = (cvv * cuz - cuv * cvz) * inv_det;  // height change per cell along x
-      const double b = (cuu * cvz - cuv * cuz) * inv_det;  // ... along y
-      const double slope = atanNonNegative(std::sqrt(a * a + b * b) * inv_res);
-      const float* up = &padded_[static_cast<std::size_t>(iy + 1) * stride + ix + 1];
-      const double hc = *up;
-      // The fitted plane at the centre: the window mean where the valid cells are symmetric about it.
-      const double rough = std::abs(hc - (sz - a * su - b * sv) / n);
-
-      // Neighbours from the NaN-padded copy: unknown and outside cells compare false, no branches.
-      double step = 0.0;
-      for (int dy = -1; dy <= 1; ++dy) {
-        const float* r = up + dy * stride;
-        for (int dx = -1; dx <= 1; ++dx) {
-          const double d = std::abs(r[dx] - hc - (a * dx + b * dy));
-          step = d > step ? d : step;  // the centre adds 0
+      // The fit saw something tall (a wall, a box) and refused the cell: judge the cell's own surface again
+      // with the cells far above it left out. Whatever was left out is an obstacle the step test catches at
+      // its foot, and inflation keeps the robot off it; the floor beside it is no longer charged its slope.
+      if (f.score < threshold && exclude_above < std::numeric_limits<double>::infinity()) {
+        Moments m;
+        bool excluded = false;
+        for (int dy = -k; dy <= k; ++dy) {
+          if (iy + dy < 0 || iy + dy >= n_side) continue;
+          const float* r = up + dy * stride;
+          for (int dx = -k; dx <= k; ++dx) {
+            if (ix + dx < 0 || ix + dx >= n_side) continue;
+            const double z = r[dx];
+            if (!(z == z)) continue;  // NaN: not valid
+            if (z > hc + exclude_above) {
+              excluded = true;
+              continue;
+            }
+            m.n += 1.0;
+            m.su += dx;
+            m.sv += dy;
+            m.suu += dx * dx;
+            m.svv += dy * dy;
+            m.suv += dx * dy;
+            m.sz += z;
+            m.suz += dx * z;
+            m.svz += dy * z;
+          }
+        }
+        if (excluded) {
+          const CellFeatures robust = judge(m, up, stride);
+          if (!robust.sparse) {
+            f = robust;
+            ++counts_.refit;
+          }
         }
       }
-      const double score = w_s * (1.0 - slope * inv_slope_crit) + w_r * (1.0 - rough * inv_rough_crit);
-      slope_rad_[i] = static_cast<float>(slope);
-      roughness_m_[i] = static_cast<float>(rough);
-      step_m_[i] = static_cast<float>(step);
-      score_[i] = static_cast<float>(score);
-      if (score >= threshold && step <= step_max) {
+      slope_rad_[i] = static_cast<float>(f.slope);
+      roughness_m_[i] = static_cast<float>(f.rough);
+      step_m_[i] = static_cast<float>(f.step);
+      score_[i] = static_cast<float>(f.score);
+      if (f.score >= threshold && f.step <= step_max) {
         classes_[i] = CellClass::Traversable;
         ++counts_.traversable;
       } else {
         classes_[i] = CellClass::NonTraversable;
         ++counts_.non_traversable;
-        if (score >= threshold) ++counts_.step_refused;
+        if (f.score >= threshold) ++counts_.step_refused;
       }
     }
   }

@@ -45,6 +45,15 @@ namespace hitmap::map {
 // would miss small obstacles). Fused heights average several points, so their noise is lower than the
 // sensor's.
 //
+// Floor next to a wall: the plain fit takes the wall's cells into the floor cell's plane, so every floor cell
+// within k cells of a wall reads as sloped and rough (0.4 m at 0.2 m: in a 5 m room with the real profile
+// most of the floor) - GEM's behaviour. A cell whose score fails is therefore judged once more with the
+// window cells higher than fit_exclude_above_m above it left out (at least min_valid cells must remain,
+// else the first verdict stands). Left-out cells are obstacles taller than a step next to the cell's
+// surface, which the step test refuses at their foot and inflation then grows, so nothing is lost; a plane
+// without its upper part is the same plane, so a ramp too steep stays refused. Only cells below something
+// tall change; the cells of a wall's top still see the floor below them (lower cells are never left out).
+//
 // Cells: Unknown when the height is not valid, and also when fewer than min_valid cells of its window are
 // valid (authors: 8, centre included) or the valid cells are collinear: such a cell was seen but its
 // surface cannot be judged, and Unknown (not NonTraversable) lets frontier detection treat it as still to
@@ -67,6 +76,9 @@ class Traversability {
     double score_threshold = 0.7;      // traversable when score >= this (HiTMap binarises at 0.7)
     double step_max_m = 0.05;          // robot step limit (the simulator's World::kDefaultStepMaxM)
     double max_variance_m2 = std::numeric_limits<double>::infinity();  // cells above count as unknown
+    // A cell refused by its score is fitted again without the window cells more than this above it (see
+    // the class comment); infinity: the plain fit only, as GEM.
+    double fit_exclude_above_m = 0.05;
   };
 
   struct Counts {
@@ -75,6 +87,7 @@ class Traversability {
     std::size_t traversable = 0;
     std::size_t non_traversable = 0;
     std::size_t step_refused = 0;   // NonTraversable with score >= threshold, refused by the step only
+    std::size_t refit = 0;          // cells judged by the fit without the cells far above them
   };
 
   // Throws hitmap::Error naming the first invalid parameter.

@@ -151,6 +151,53 @@ TEST(Traversability, LowWallIsNonTraversableBumpIsNotAndFloorBehindTheWallIsTrav
     }
 }
 
+TEST(Traversability, FloorBesideATallWallIsTraversableFromTheSecondCellOnAndThePlainFitRefusesIt) {
+  for (const Config& c : kConfigs)
+    for (double wall_h : {0.09, 1.0}) {
+      const std::uint64_t seed = 60;
+      SCOPED_TRACE("seed " + std::to_string(seed) + ", wall " + std::to_string(wall_h) + " m, res " +
+                   std::to_string(c.res));
+      const WindowGrid g = makeGrid(c.size, c.res);
+      const int wall_x = c.size / 2, thickness = 3;
+      auto isWall = [&](int ix) { return ix >= wall_x && ix < wall_x + thickness; };
+      Rng rng(seed);
+      const auto h = field(g, [&](const Vec2&, int ix, int) {
+        return rng.gaussian(0.0, 0.002) + (isWall(ix) ? wall_h : 0.0);
+      });
+      Traversability robust(Traversability::Params{});
+      Traversability::Params plain_params;
+      plain_params.fit_exclude_above_m = std::numeric_limits<double>::infinity();
+      Traversability plain(plain_params);
+      robust.update(g, h, {});
+      plain.update(g, h, {});
+      const int k = Traversability::Params{}.window_radius_cells;
+      for (int iy = k; iy < c.size - k; ++iy)
+        for (int ix = k; ix < c.size - k; ++ix) {
+          const int left = wall_x - ix, right = ix - (wall_x + thickness - 1);  // cells to the wall, per side
+          const int gap = std::max(left, right);
+          if (isWall(ix)) {
+            // The top's edges see the floor below them (never left out); its middle is a flat top the
+            // robot cannot reach, judged on its own surface.
+            if (ix == wall_x || ix == wall_x + thickness - 1) {
+              ASSERT_EQ(robust.classAt(ix, iy), CellClass::NonTraversable) << ix << "," << iy;
+            }
+          } else if (gap == 1) {  // the foot: refused by its step in both
+            ASSERT_EQ(robust.classAt(ix, iy), CellClass::NonTraversable) << ix << "," << iy;
+            ASSERT_EQ(plain.classAt(ix, iy), CellClass::NonTraversable) << ix << "," << iy;
+          } else {
+            ASSERT_EQ(robust.classAt(ix, iy), CellClass::Traversable) << ix << "," << iy;
+            if (gap <= k && wall_h > 0.5) {  // a tall wall inside the plain fit's window: sloped, refused
+              ASSERT_EQ(plain.classAt(ix, iy), CellClass::NonTraversable) << ix << "," << iy;
+            }
+          }
+        }
+      if (wall_h > 0.5) {  // a low wall leaves the plain fit's score good: nothing to fit again
+        EXPECT_GT(robust.counts().refit, 0u);
+      }
+      EXPECT_EQ(plain.counts().refit, 0u);
+    }
+}
+
 TEST(Traversability, DiagonalLowWallIsNonTraversable) {
   for (const Config& c : kConfigs) {
     SCOPED_TRACE("seed 43, res " + std::to_string(c.res));
@@ -291,6 +338,8 @@ TEST(Traversability, RefusesBadParamsAndInputNamingThem) {
   expectRefused([](auto& p) { p.step_max_m = 0.0; }, "step_max_m");
   expectRefused([](auto& p) { p.step_max_m = INFINITY; }, "step_max_m");
   expectRefused([](auto& p) { p.max_variance_m2 = 0.0; }, "max_variance_m2");
+  expectRefused([](auto& p) { p.fit_exclude_above_m = 0.0; }, "fit_exclude_above_m");
+  expectRefused([](auto& p) { p.fit_exclude_above_m = std::nan(""); }, "fit_exclude_above_m");
 
   Traversability t(Traversability::Params{});
   auto expectMessage = [&](const WindowGrid& g, std::size_t heights, std::size_t vars, const std::string& what) {
