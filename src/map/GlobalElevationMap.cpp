@@ -46,6 +46,7 @@ GlobalElevationMap::Params GlobalElevationMap::Params::fromLocal(const LocalElev
   p.max_variance_m2 = l.max_variance_m2;
   p.noise_a_m = l.noise_a_m;
   p.noise_b_per_m = l.noise_b_per_m;
+  p.vertical_span_m = l.vertical_span_m;
   return p;
 }
 
@@ -200,9 +201,12 @@ IntegrationStats GlobalElevationMap::integrate(const pcl::PointCloud<pcl::PointX
           s.cell = &cell;
           s.cx = key.cx;
           s.cy = key.cy;
+          s.lo = s.hi = static_cast<float>(p_O.z());
           scratch_.push_back(s);
         }
         Scratch& s = scratch_[cell.scratch];
+        s.lo = std::min(s.lo, static_cast<float>(p_O.z()));
+        s.hi = std::max(s.hi, static_cast<float>(p_O.z()));
         const float v = pointVariance(static_cast<float>(p_S.squaredNorm()), fusion_);
         switch (fuseHeight(s.h, static_cast<float>(p_O.z()), v, fusion_)) {
           case FusionOutcome::Initialized: break;  // decided in stage 2
@@ -216,7 +220,13 @@ IntegrationStats GlobalElevationMap::integrate(const pcl::PointCloud<pcl::PointX
   Submap& sub = submaps_[static_cast<std::size_t>(current_)];
   const Pose2 T_M_O = sub.T_O_M.inverse();
   // No exact reserve here: that would defeat the vector's geometric growth (a copy of the submap per frame).
-  for (const Scratch& s : scratch_) {
+  const float span = static_cast<float>(params_.vertical_span_m);
+  for (Scratch& s : scratch_) {
+    // A vertical surface in the frame cell: the observation is its top (as LocalElevationMap::Params).
+    if (s.hi - s.lo > span && s.h.count > 0 && s.hi > s.h.height) {
+      s.h.height = s.hi;
+      s.h.count = 1;
+    }
     switch (fuseObservation(*s.cell, s.h)) {
       case FusionOutcome::Initialized: ++initialized; fused += s.first_fused; replaced += s.first_replaced; break;
       case FusionOutcome::Fused: fused += 1 + s.first_fused; replaced += s.first_replaced; break;

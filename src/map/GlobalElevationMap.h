@@ -82,6 +82,7 @@ class GlobalElevationMap {
     double max_variance_m2 = 1e4;
     double noise_a_m = 0.018;
     double noise_b_per_m = 0.0006;
+    double vertical_span_m = 0.04;  // a frame cell whose points span more takes their top (infinity: off)
 
     // The fusion-related fields of a local map's Params, and this map's resolution.
     static Params fromLocal(const LocalElevationMap::Params& local);
@@ -160,6 +161,7 @@ class GlobalElevationMap {
     std::int64_t cx = 0, cy = 0;
     std::uint32_t first_fused = 0;  // points of the frame cell that fused / replaced within the frame
     std::uint32_t first_replaced = 0;
+    float lo = 0.0f, hi = 0.0f;  // the frame's lowest and highest point in the cell
   };
 
   // Chunk indices stay within +-2^30 / chunk_cells, so 32 bits each are plenty (unsigned: no UB shifts).

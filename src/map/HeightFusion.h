@@ -40,7 +40,7 @@ struct HeightFusionParams {
 };
 
 // Checks the fusion fields that LocalElevationMap::Params and GlobalElevationMap::Params share (height band,
-// gate, variance clamps, noise model) and returns the per-point constants. `require(ok, key, what, value)` is
+// gate, variance clamps, noise model, vertical span) and returns the per-point constants. `require(ok, key, what, value)` is
 // the caller's reporter, which throws hitmap::Error naming the map and the key.
 template <typename MapParams, typename Require>
 HeightFusionParams makeFusionParams(const MapParams& p, Require&& require) {
@@ -59,6 +59,8 @@ HeightFusionParams makeFusionParams(const MapParams& p, Require&& require) {
   require(std::isfinite(p.noise_a_m) && p.noise_a_m >= 0.0, "noise_a_m", "must be finite and >= 0", p.noise_a_m);
   require(std::isfinite(p.noise_b_per_m) && p.noise_b_per_m >= 0.0, "noise_b_per_m", "must be finite and >= 0",
           p.noise_b_per_m);
+  require(!std::isnan(p.vertical_span_m) && p.vertical_span_m > 0.0, "vertical_span_m", "must be > 0 (infinity: off)",
+          p.vertical_span_m);
   HeightFusionParams f;
   f.gate_sq = static_cast<float>(p.mahalanobis_threshold * p.mahalanobis_threshold);
   f.min_variance_m2 = static_cast<float>(p.min_variance_m2);

@@ -43,6 +43,7 @@ struct IntegrationStats {
   std::size_t fused = 0;           // Kalman update
   std::size_t replaced = 0;        // high outlier: replaced the cell's estimate
   std::size_t rejected = 0;        // low outlier: ignored
+  std::size_t raised_cells = 0;    // cells (not points) raised to a vertical surface's top (vertical_span_m)
 
   std::size_t written() const { return initialized + fused + replaced; }
 };
@@ -83,6 +84,13 @@ class LocalElevationMap {
     // coefficient, applied to range^2 as our DepthCamera's noise grows (sigma 3.3 cm at 5 m, 15 cm at 15 m).
     double noise_a_m = 0.018;
     double noise_b_per_m = 0.0006;
+    // A cell whose points of one frame span more than this in height holds a vertical surface (a wall's
+    // face): it takes the frame's highest point, as a wall keeps its top. Without this the face's points,
+    // each within the gate of the mean before it, are averaged into a short ramp below the top (a 0.09 m wall
+    // seen face-on read 0.06 m). infinity: off (GEM). Noise-free floor spans 0; a ramp's cell spans
+    // res * tan(slope) and reads its top, a uniform shift its plane fit does not notice. With a noisy sensor
+    // the points of a floor cell span about 4 sigma: raise this above that (or off), or floors read high.
+    double vertical_span_m = 0.04;
   };
 
   LocalElevationMap();  // default Params
@@ -138,6 +146,10 @@ class LocalElevationMap {
   Vec2i origin_cell_ = Vec2i::Zero();
   int start_x_ = 0, start_y_ = 0;  // storage slot of window cell 0 per axis: floorMod(origin_cell_, n_)
   std::vector<HeightCell> cells_;  // storage order: slot (sx, sy) at sy * n_ + sx
+  // Scratch of integrate(): per slot the lowest and highest point of the frame (NaN: untouched), and the
+  // slots touched.
+  std::vector<float> frame_lo_, frame_hi_;
+  std::vector<std::uint32_t> touched_;
 };
 
 }  // namespace hitmap::map

@@ -71,8 +71,9 @@ Traversability::Traversability(const Params& p) : params_(p) {
     refuse("score_threshold must be finite and <= slope_weight + roughness_weight (the best score, " +
            num(p.slope_weight + p.roughness_weight) + "), got " + num(p.score_threshold));
   requireFinite("step_max_m", p.step_max_m, true);
-  if (std::isnan(p.fit_exclude_above_m) || p.fit_exclude_above_m <= 0.0)
-    refuse("fit_exclude_above_m must be > 0 (infinity: plain fit only), got " + num(p.fit_exclude_above_m));
+  if (std::isnan(p.fit_exclude_above_m) || p.fit_exclude_above_m < 0.0)
+    refuse("fit_exclude_above_m must be >= 0 (0: automatic, infinity: plain fit only), got " +
+           num(p.fit_exclude_above_m));
   if (std::isnan(p.max_variance_m2) || p.max_variance_m2 <= 0.0)
     refuse("max_variance_m2 must be > 0 (infinity: no gate), got " + num(p.max_variance_m2));
 }
@@ -87,6 +88,8 @@ void Traversability::resize(std::size_t cells, int size) {
   row_sums_.resize(5 * static_cast<std::size_t>(size) * (2 * params_.window_radius_cells + 2));
   col_sums_.resize(9 * static_cast<std::size_t>(size));
   padded_.resize(static_cast<std::size_t>(size + 2) * (size + 2));
+  row_max_.resize(cells);
+  window_max_.resize(cells);
 }
 
 void Traversability::update(const WindowGrid& grid, const std::vector<float>& heights_m,
@@ -186,7 +189,9 @@ void Traversability::update(const WindowGrid& grid, const std::vector<float>& he
   const double w_s = params_.slope_weight, w_r = params_.roughness_weight;
   const double inv_slope_crit = 1.0 / params_.slope_crit_rad, inv_rough_crit = 1.0 / params_.roughness_crit_m;
   const double threshold = params_.score_threshold, step_max = params_.step_max_m;
-  const double exclude_above = params_.fit_exclude_above_m;
+  const double exclude_above = params_.fit_exclude_above_m > 0.0
+                                    ? params_.fit_exclude_above_m
+                                    : std::max(params_.step_max_m, 0.5 * grid.resolution_m);
 
   // Plane fit, roughness, step and score of one cell from its window's moments about the centre (in whole
   // cells; n times the centred covariances give an exact integer determinant, 0 iff the cells are collinear).
@@ -220,6 +225,30 @@ void Traversability::update(const WindowGrid& grid, const std::vector<float>& he
     f.score = w_s * (1.0 - f.slope * inv_slope_crit) + w_r * (1.0 - f.rough * inv_rough_crit);
     return f;
   };
+
+  // The highest valid height in each cell's window (-inf: none), in two separable passes, so that only cells
+  // with something tall nearby pay for the second fit below.
+  const bool robust = exclude_above < std::numeric_limits<double>::infinity();
+  if (robust) {
+    constexpr float kLow = -std::numeric_limits<float>::infinity();
+    for (int iy = 0; iy < n_side; ++iy) {
+      const float* z = &padded_[static_cast<std::size_t>(iy + 1) * stride + 1];
+      float* out = &row_max_[static_cast<std::size_t>(iy) * n_side];
+      for (int ix = 0; ix < n_side; ++ix) {
+        float m = kLow;
+        for (int x = std::max(0, ix - k); x <= std::min(n_side - 1, ix + k); ++x) m = z[x] > m ? z[x] : m;  // NaN: skipped
+        out[ix] = m;
+      }
+    }
+    for (int iy = 0; iy < n_side; ++iy) {
+      float* out = &window_max_[static_cast<std::size_t>(iy) * n_side];
+      for (int ix = 0; ix < n_side; ++ix) out[ix] = kLow;
+      for (int y = std::max(0, iy - k); y <= std::min(n_side - 1, iy + k); ++y) {
+        const float* in = &row_max_[static_cast<std::size_t>(y) * n_side];
+        for (int ix = 0; ix < n_side; ++ix) out[ix] = in[ix] > out[ix] ? in[ix] : out[ix];
+      }
+    }
+  }
 
   for (int iy = 0; iy < n_side; ++iy) {
     if (iy + k < n_side) addRow(iy + k, 1.0);
@@ -255,10 +284,12 @@ void Traversability::update(const WindowGrid& grid, const std::vector<float>& he
         ++counts_.sparse;
         continue;
       }
-      // The fit saw something tall (a wall, a box) and refused the cell: judge the cell's own surface again
-      // with the cells far above it left out. Whatever was left out is an obstacle the step test catches at
-      // its foot, and inflation keeps the robot off it; the floor beside it is no longer charged its slope.
-      if (f.score < threshold && exclude_above < std::numeric_limits<double>::infinity()) {
+      // Something tall stands in the cell's window (a wall, a box): judge the cell's own surface with the
+      // cells far above it left out. Left-out cells are obstacles the step test catches at their foot, and
+      // inflation keeps the robot off them. Without this, the floor beside a wall is charged the wall's
+      // slope (refused far from it), and a low wall seen face-on - fused as a short ramp, the face's points
+      // averaged below its top - has its step absorbed by the plane the wall itself tilts (passed).
+      if (robust && window_max_[i] > hc + exclude_above) {
         Moments m;
         bool excluded = false;
         for (int dy = -k; dy <= k; ++dy) {
@@ -284,9 +315,9 @@ void Traversability::update(const WindowGrid& grid, const std::vector<float>& he
           }
         }
         if (excluded) {
-          const CellFeatures robust = judge(m, up, stride);
-          if (!robust.sparse) {
-            f = robust;
+          const CellFeatures refit = judge(m, up, stride);
+          if (!refit.sparse) {
+            f = refit;
             ++counts_.refit;
           }
         }
@@ -312,7 +343,7 @@ std::size_t Traversability::memoryBytes() const {
       slope_rad_.capacity() + roughness_m_.capacity() + step_m_.capacity() + score_.capacity() + padded_.capacity();
   const std::size_t doubles = row_sums_.capacity() + col_sums_.capacity();
   return sizeof(*this) + floats * sizeof(float) + doubles * sizeof(double) + classes_.capacity() * sizeof(CellClass) +
-         valid_.capacity();
+         valid_.capacity() + (row_max_.capacity() + window_max_.capacity()) * sizeof(float);
 }
 
 }  // namespace hitmap::map

@@ -45,14 +45,17 @@ namespace hitmap::map {
 // would miss small obstacles). Fused heights average several points, so their noise is lower than the
 // sensor's.
 //
-// Floor next to a wall: the plain fit takes the wall's cells into the floor cell's plane, so every floor cell
-// within k cells of a wall reads as sloped and rough (0.4 m at 0.2 m: in a 5 m room with the real profile
-// most of the floor) - GEM's behaviour. A cell whose score fails is therefore judged once more with the
-// window cells higher than fit_exclude_above_m above it left out (at least min_valid cells must remain,
-// else the first verdict stands). Left-out cells are obstacles taller than a step next to the cell's
-// surface, which the step test refuses at their foot and inflation then grows, so nothing is lost; a plane
-// without its upper part is the same plane, so a ramp too steep stays refused. Only cells below something
-// tall change; the cells of a wall's top still see the floor below them (lower cells are never left out).
+// Something tall in a cell's window: the plain fit takes a wall's cells into the plane of the floor beside
+// it, so floor within k cells of a wall reads as sloped and rough (0.4 m at 0.2 m: in a 5 m room with the
+// real profile most of the floor) - GEM's behaviour - and a low wall seen face-on, which the fusion reads as a
+// short ramp (the face's points averaged below its top: 0.06 m for a 0.09 m wall), tilts the plane it is
+// measured against until its step passes. So when a window cell lies more than fit_exclude_above_m above the
+// centre, the cell is judged by the fit without those cells (if at least min_valid remain; else the plain
+// fit stands). Left-out cells are obstacles taller than a step next to the cell's surface, which the step
+// test then refuses at their foot and inflation grows. A plane without its upper part is the same plane, so
+// a ramp keeps its slope; the automatic threshold, max(step_max_m, resolution / 2), keeps a ramp's next cell
+// in the fit up to a grade of 1/2 (27 deg), so the foot of a traversable ramp is not taken for a step.
+// Lower cells are never left out: a wall's top still sees the floor below it.
 //
 // Cells: Unknown when the height is not valid, and also when fewer than min_valid cells of its window are
 // valid (authors: 8, centre included) or the valid cells are collinear: such a cell was seen but its
@@ -76,9 +79,9 @@ class Traversability {
     double score_threshold = 0.7;      // traversable when score >= this (HiTMap binarises at 0.7)
     double step_max_m = 0.05;          // robot step limit (the simulator's World::kDefaultStepMaxM)
     double max_variance_m2 = std::numeric_limits<double>::infinity();  // cells above count as unknown
-    // A cell refused by its score is fitted again without the window cells more than this above it (see
-    // the class comment); infinity: the plain fit only, as GEM.
-    double fit_exclude_above_m = 0.05;
+    // A cell is fitted again without the window cells more than this above it (see the class comment);
+    // 0: max(step_max_m, resolution / 2); infinity: the plain fit only, as GEM.
+    double fit_exclude_above_m = 0.0;
   };
 
   struct Counts {
@@ -123,6 +126,7 @@ class Traversability {
   // plane-fit moments along one row.
   std::vector<unsigned char> valid_;
   std::vector<float> padded_;
+  std::vector<float> row_max_, window_max_;  // the highest valid height over each cell's window (rows, then all)
   std::vector<double> row_sums_;  // 5 per cell, interleaved, ring of 2k + 2 rows
   std::vector<double> col_sums_;  // 9 per column, interleaved
 };

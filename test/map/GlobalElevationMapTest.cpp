@@ -404,7 +404,10 @@ TEST(GlobalElevationMap, RefusingWithUnchangedAnchorsRebuildsTheSameMap) {
   lp.noise_stddev_m = 0.03;
   lp.horizontal_samples = 600;
   const Lidar lidar(caster, lp);
-  GlobalElevationMap map;
+  GlobalElevationMap::Params mp;
+  // 3 cm noise spans more than vertical_span_m in a cell: off, so that every in-band point is kept.
+  mp.vertical_span_m = std::numeric_limits<double>::infinity();
+  GlobalElevationMap map(mp);
   Rng rng(seed);
   std::size_t in_band = 0;
   std::map<int, Pose2> same;

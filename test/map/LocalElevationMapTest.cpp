@@ -509,7 +509,9 @@ TEST(LocalElevationMap, NoiseFreeDepthCameraAndLidarMatchTheTrueTops) {
 // Replacement in one cell: floor points, then one far above (a wall's top): the cell takes it and keeps
 // it against later floor points, which are ignored; a point near the new top fuses with it.
 TEST(LocalElevationMap, AHighPointReplacesTheCellAndLowerOnesAreIgnored) {
-  LocalElevationMap map;  // cell (25, 25) covers [0, 0.1)^2
+  LocalElevationMap::Params p;
+  p.vertical_span_m = std::numeric_limits<double>::infinity();  // the point-by-point rule alone
+  LocalElevationMap map(p);  // cell (25, 25) covers [0, 0.1)^2
   Cloud c;
   for (int i = 0; i < 5; ++i) c.push_back(pcl::PointXYZ(0.02f + 0.01f * i, 0.03f, 0.0f));
   c.push_back(pcl::PointXYZ(0.05f, 0.05f, 0.3f));
@@ -640,6 +642,8 @@ TEST(LocalElevationMap, NoisySensingConvergesOverRepeatedFrames) {
   mp.noise_a_m = cp.noise_a_m;  // the map knows the sensor's model
   mp.noise_b_per_m = cp.noise_b_per_m;
   mp.min_variance_m2 = 1e-6;
+  // Noisy points of one frame span several sigmas in a cell: the vertical-surface rule would take their top.
+  mp.vertical_span_m = std::numeric_limits<double>::infinity();
   LocalElevationMap map(mp);
   const Pose2 pose(0.0, 0.0, 0.4);
   map.moveTo(pose.translation());

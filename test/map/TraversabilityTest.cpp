@@ -338,7 +338,7 @@ TEST(Traversability, RefusesBadParamsAndInputNamingThem) {
   expectRefused([](auto& p) { p.step_max_m = 0.0; }, "step_max_m");
   expectRefused([](auto& p) { p.step_max_m = INFINITY; }, "step_max_m");
   expectRefused([](auto& p) { p.max_variance_m2 = 0.0; }, "max_variance_m2");
-  expectRefused([](auto& p) { p.fit_exclude_above_m = 0.0; }, "fit_exclude_above_m");
+  expectRefused([](auto& p) { p.fit_exclude_above_m = -0.1; }, "fit_exclude_above_m");
   expectRefused([](auto& p) { p.fit_exclude_above_m = std::nan(""); }, "fit_exclude_above_m");
 
   Traversability t(Traversability::Params{});
