@@ -35,7 +35,7 @@ hitmap_add_tests(hitmap hitmap::hitmap hitmap::sim)
 hitmap_add_tests(state_spaces hitmap::state_spaces hitmap::sim)
 hitmap_add_tests(cli hitmap::common nlohmann_json::nlohmann_json hitmap_ext_pcl hitmap_ext_octomap)
 # Tests that run the hitmap binary need it built first.
-foreach(t CliTest SnapshotTest MappingBenchTest)
+foreach(t CliTest SnapshotTest MappingBenchTest ConfigTest)
   if(TARGET ${t})
     add_dependencies(${t} hitmap_cli)
   endif()

@@ -16,14 +16,18 @@ Args::Args(const std::vector<std::string>& argv, const std::vector<std::string>&
       continue;
     }
     const std::size_t eq = a.find('=');
+    std::string flag = a, value;
     if (eq != std::string::npos) {
-      flags_[a.substr(0, eq)] = a.substr(eq + 1);
+      flag = a.substr(0, eq);
+      value = a.substr(eq + 1);
     } else if (std::find(switches.begin(), switches.end(), a) != switches.end()) {
-      flags_[a] = "true";
+      value = "true";
     } else {
       if (i + 1 >= argv.size()) throw UsageError("option " + a + " needs a value");
-      flags_[a] = argv[++i];
+      value = argv[++i];
     }
+    flags_[flag] = value;
+    ordered_.emplace_back(flag, value);
   }
 }
 
@@ -36,6 +40,13 @@ std::string Args::require(const std::string& flag) const {
   const auto it = flags_.find(flag);
   if (it == flags_.end()) throw UsageError("missing required option " + flag);
   return it->second;
+}
+
+std::vector<std::string> Args::all(const std::string& flag) const {
+  std::vector<std::string> out;
+  for (const auto& [f, value] : ordered_)
+    if (f == flag) out.push_back(value);
+  return out;
 }
 
 double Args::getDouble(const std::string& flag, double fallback) const {

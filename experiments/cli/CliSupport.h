@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace hitmap::cli {
@@ -15,7 +16,8 @@ class UsageError : public std::runtime_error {
 };
 
 // Command-line arguments after the subcommand: positionals and --flag value pairs (or --flag=value).
-// Flags named in `switches` take no value. Unknown flags are refused by requireKnown().
+// Flags named in `switches` take no value. Unknown flags are refused by requireKnown(). A flag given more
+// than once keeps its last value for get(); all() returns every value in order (--set k=v --set k2=v2).
 class Args {
  public:
   Args(const std::vector<std::string>& argv, const std::vector<std::string>& switches = {});
@@ -24,12 +26,14 @@ class Args {
   bool has(const std::string& flag) const { return flags_.count(flag) != 0; }
   std::string get(const std::string& flag, const std::string& fallback = "") const;
   std::string require(const std::string& flag) const;
+  std::vector<std::string> all(const std::string& flag) const;
   double getDouble(const std::string& flag, double fallback) const;
   void requireKnown(const std::vector<std::string>& known) const;
 
  private:
   std::vector<std::string> positionals_;
   std::map<std::string, std::string> flags_;
+  std::vector<std::pair<std::string, std::string>> ordered_;  // every (flag, value) as given
 };
 
 // Prints the command's result: the JSON object as the last line on stdout.

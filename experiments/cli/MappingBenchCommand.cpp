@@ -10,6 +10,7 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <utility>
 
 #include "CliSupport.h"
 #include "Profiles.h"
@@ -19,6 +20,7 @@
 #include "hitmap/hitmap/LocalMapper.h"
 #include "hitmap/io/AtomicFile.h"
 #include "hitmap/sim/DepthCamera.h"
+#include "hitmap/sim/BindParams.h"
 #include "hitmap/sim/DiffDriveRobot.h"
 #include "hitmap/sim/Lidar.h"
 #include "hitmap/world/HeightFieldRayCaster.h"
@@ -29,17 +31,21 @@ namespace hitmap::cli {
 namespace {
 
 const char* kMappingBenchUsage =
-    "usage: hitmap mapping-bench --world WORLD [--profile sim|real] [--frames N] [--seed N] [--start X,Y[,YAW]]\n"
-    "                            --out DIR\n"
+    "usage: hitmap mapping-bench --world WORLD [--profile sim|real] [--config FILE.yaml]... [--set key=value]...\n"
+    "                            [--frames N] [--seed N] [--start X,Y[,YAW]] --out DIR\n"
     "Records N frames (default 200) along a seeded, collision-free random walk from the world's default start\n"
     "(or --start), then integrates the same frames into the local map (integrate + traversability + inflation +\n"
     "frontiers) and into an OctoMap OcTree at the same resolution (insertPointCloud, sensor max range).\n"
     "  --profile sim   5 m / 0.1 m window, 160 x 120 depth camera (5 m)   (default)\n"
     "  --profile real  15 m / 0.2 m window, 32 x 1800 lidar (15 m)\n"
-    "Writes DIR/mapping_bench.json and prints it as the last stdout line. (--config FILE is not implemented.)\n";
+    "Besides the profile's keys, robot.* (the walking robot) and walk.* (the random walk) may be set.\n"
+    "Writes DIR/mapping_bench.json and prints it as the last stdout line; it echoes the parameters used.\n";
 
-constexpr double kFramePeriodS = 0.5;  // control period between frames
-constexpr double kLookaheadS = 1.5;    // the walk turns away when the arc this far ahead would collide
+// The random walk that records the frames.
+struct WalkParams {
+  double frame_period_s = 0.5;  // control period between frames
+  double lookahead_s = 1.5;     // the walk turns away when the arc this far ahead would collide
+};
 
 long integerFlag(const Args& args, const std::string& flag, long fallback, long min_value) {
   if (!args.has(flag)) return fallback;
@@ -114,16 +120,17 @@ struct Recording {
 
 // The seeded random walk: each frame draws (v, w); when the arc ahead would collide the robot turns on the
 // spot (a disc footprint cannot collide by turning) in a direction kept until the way ahead is free.
-Recording record(const world::World& world, const SensingProfile& profile, const Pose2& start, long frames,
-                 std::uint64_t seed) {
+Recording record(const world::World& world, const SensingProfile& profile,
+                 const sim::DiffDriveRobot::Params& robot_params, const WalkParams& walk_params, const Pose2& start,
+                 long frames, std::uint64_t seed) {
   const world::HeightFieldRayCaster caster(world);
   std::unique_ptr<sim::DepthCamera> camera;
   std::unique_ptr<sim::Lidar> lidar;
-  if (profile.lidar)
-    lidar = std::make_unique<sim::Lidar>(caster, profile.lidar_params);
+  if (profile.usesLidar())
+    lidar = std::make_unique<sim::Lidar>(caster, profile.lidar);
   else
     camera = std::make_unique<sim::DepthCamera>(caster, profile.camera);
-  sim::DiffDriveRobot robot(world, start, sim::DiffDriveRobot::Params());
+  sim::DiffDriveRobot robot(world, start, robot_params);
   const double v_max = robot.params().max_linear_mps, w_max = robot.params().max_angular_rps;
   Rng walk(Rng::derive(seed, 1)), noise(Rng::derive(seed, 2));
   Recording rec;
@@ -132,7 +139,7 @@ Recording record(const world::World& world, const SensingProfile& profile, const
   for (long k = 0; k < frames; ++k) {
     if (k > 0) {
       double v = walk.uniform(0.5 * v_max, v_max), w = walk.uniform(-0.5 * w_max, 0.5 * w_max);
-      if (arcCollides(robot, robot.pose(), v, w, kLookaheadS)) {
+      if (arcCollides(robot, robot.pose(), v, w, walk_params.lookahead_s)) {
         if (turn_sign == 0) turn_sign = walk.uniform01() < 0.5 ? -1 : 1;
         v = 0.0;
         w = turn_sign * w_max;
@@ -140,7 +147,7 @@ Recording record(const world::World& world, const SensingProfile& profile, const
       } else {
         turn_sign = 0;
       }
-      const auto moved = robot.move(v, w, kFramePeriodS);
+      const auto moved = robot.move(v, w, walk_params.frame_period_s);
       rec.path_length_m += moved.distance_m;
       rec.collisions += moved.collided ? 1 : 0;
     }
@@ -159,7 +166,7 @@ Recording record(const world::World& world, const SensingProfile& profile, const
 
 // The farthest range a hit can have: a lidar's max range; a camera clips depth, so its corner ray is longer.
 double sensorMaxRange(const SensingProfile& p) {
-  if (p.lidar) return p.lidar_params.max_range_m;
+  if (p.usesLidar()) return p.lidar.max_range_m;
   const double ty = std::tan(p.camera.hfov_rad / 2), tz = std::tan(p.camera.vfov_rad / 2);
   return p.camera.max_range_m * std::sqrt(1.0 + ty * ty + tz * tz);
 }
@@ -168,20 +175,32 @@ double sensorMaxRange(const SensingProfile& p) {
 
 int mappingBenchCommand(const std::vector<std::string>& argv) {
   const Args args(argv, {"--help"});
+  SensingProfile profile = sensingProfile(args.get("--profile", "sim"));
+  sim::DiffDriveRobot::Params robot_params;
+  WalkParams walk_params;
+  io::ParamTable table;
+  bindParams(table, profile);
+  sim::bindParams(table, "robot", robot_params);
+  HITMAP_PARAM(table, "walk", walk_params, frame_period_s, "control period between frames");
+  HITMAP_PARAM(table, "walk", walk_params, lookahead_s, "turn away when the arc this far ahead would collide");
   if (args.has("--help")) {
-    std::cout << kMappingBenchUsage;
+    std::cout << kMappingBenchUsage << parameterHelp(table, profile.name);
     return 0;
   }
-  if (args.has("--config"))
-    throw UsageError("--config FILE is not implemented yet (future work); use --profile sim|real");
-  args.requireKnown({"--world", "--profile", "--frames", "--seed", "--start", "--out"});
+  args.requireKnown({"--world", "--profile", "--frames", "--seed", "--start", "--out", "--config", "--set"});
   if (!args.positionals().empty())
     throw UsageError("unexpected argument '" + args.positionals()[0] + "' (hitmap mapping-bench --help)");
   const std::string uri = args.require("--world");
   const std::string out = args.require("--out");
-  const SensingProfile profile = sensingProfile(args.get("--profile", "sim"));
   const long frames = integerFlag(args, "--frames", 200, 1);
   const auto seed = static_cast<std::uint64_t>(integerFlag(args, "--seed", 1, 0));
+  applyConfig(args, table);
+  for (const auto& [key, v] : {std::pair<const char*, double>{"walk.frame_period_s", walk_params.frame_period_s},
+                               {"walk.lookahead_s", walk_params.lookahead_s}})
+    if (!(std::isfinite(v) && v > 0.0 && v <= 3600.0))
+      throw Error(std::string(key) + " must be in (0, 3600] s, got " + table.value(key));
+  // Built before the world loads, so a bad value is reported first (the components name the field).
+  LocalMapper mapper(profile.mapper);
 
   const world::World world = world::loadWorld(uri);
   for (const auto& warning : world.warnings()) std::cerr << "warning: " << warning << "\n";
@@ -198,14 +217,13 @@ int mappingBenchCommand(const std::vector<std::string>& argv) {
     throw Error(uri + ": start (" + std::to_string(start.x) + ", " + std::to_string(start.y) +
                 ") is outside the world or over a void cell");
   try {
-    const sim::DiffDriveRobot at_start(world, start, sim::DiffDriveRobot::Params());  // refuses a start in collision
+    const sim::DiffDriveRobot at_start(world, start, robot_params);  // refuses a start in collision
   } catch (const Error& e) {
     throw Error(uri + ": " + e.what());
   }
-  const Recording rec = record(world, profile, start, frames, seed);
+  const Recording rec = record(world, profile, robot_params, walk_params, start, frames, seed);
 
   // Local mapping pipeline; odometry is the truth here, so O = W.
-  LocalMapper mapper(profile.mapper);
   std::vector<double> total_ms, integrate_ms, trav_ms, infl_ms, front_ms, reached, frontier_cells;
   int no_wave_frames = 0;  // frames whose wave found no free start (their frontier stage is nearly free)
   std::size_t hitmap_bytes_first = 0;
@@ -245,16 +263,19 @@ int mappingBenchCommand(const std::vector<std::string>& argv) {
 
   const double hitmap_p50 = quantile(total_ms, 0.5), octomap_p50 = quantile(octo_ms, 0.5);
   nlohmann::json sensor;
-  if (profile.lidar)
-    sensor = {{"type", "lidar"}, {"beams", profile.lidar_params.beams},
-              {"horizontal_samples", profile.lidar_params.horizontal_samples},
-              {"max_range_m", profile.lidar_params.max_range_m}};
+  if (profile.usesLidar())
+    sensor = {{"type", "lidar"}, {"beams", profile.lidar.beams},
+              {"horizontal_samples", profile.lidar.horizontal_samples},
+              {"max_range_m", profile.lidar.max_range_m}};
   else
     sensor = {{"type", "depth_camera"}, {"width", profile.camera.width}, {"height", profile.camera.height},
               {"max_range_m", profile.camera.max_range_m}};
   const nlohmann::json j = {
       {"world", uri},
       {"profile", profile.name},
+      {"config_files", args.all("--config")},
+      {"set", args.all("--set")},
+      {"params", table.toJson()},
       {"seed", seed},
       {"frames", rec.frames.size()},
       {"window_m", profile.mapper.elevation.size_m},

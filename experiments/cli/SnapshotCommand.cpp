@@ -22,10 +22,12 @@ namespace hitmap::cli {
 namespace {
 
 const char* kSnapshotUsage =
-    "usage: hitmap snapshot --world WORLD --pose X,Y,YAW [--profile sim|real] [--seed N] --out DIR\n"
+    "usage: hitmap snapshot --world WORLD --pose X,Y,YAW [--profile sim|real] [--config FILE.yaml]...\n"
+    "                       [--set key=value]... [--seed N] --out DIR\n"
     "Senses once at the pose and builds the local map. Profiles (the paper's Table I): sim = depth camera,\n"
-    "5 m window at 0.1 m; real = 32-beam lidar, 15 m window at 0.2 m. Writes elevation.png,\n"
-    "traversability.png, inflation.png, frontiers.png and snapshot.json to DIR.\n";
+    "5 m window at 0.1 m; real = 32-beam lidar, 15 m window at 0.2 m (experiments/config/{sim,real}.yaml hold\n"
+    "the same values). Writes elevation.png, traversability.png, inflation.png, frontiers.png and\n"
+    "snapshot.json to DIR; the JSON, printed as the last stdout line, echoes the parameters used.\n";
 
 Pose2 parsePose(const std::string& text) {
   std::vector<double> v;
@@ -46,22 +48,25 @@ Pose2 parsePose(const std::string& text) {
 
 int snapshotCommand(const std::vector<std::string>& argv) {
   const Args args(argv, {"--help"});
+  SensingProfile profile = sensingProfile(args.get("--profile", "sim"));
+  io::ParamTable table;
+  bindParams(table, profile);
   if (args.has("--help")) {
-    std::cout << kSnapshotUsage;
+    std::cout << kSnapshotUsage << parameterHelp(table, profile.name);
     return 0;
   }
   args.requireKnown({"--world", "--pose", "--profile", "--seed", "--out", "--config", "--set"});
-  if (args.has("--config") || args.has("--set"))
-    throw UsageError("--config and --set are not supported by snapshot yet; use --profile sim|real");
   if (!args.positionals().empty()) throw UsageError("unexpected argument '" + args.positionals()[0] + "'");
   const std::string out = args.require("--out");
   const Pose2 pose = parsePose(args.require("--pose"));
-  const SensingProfile profile = sensingProfile(args.get("--profile", "sim"));
   const double seed = args.getDouble("--seed", 0.0);
   if (seed < 0 || seed != std::floor(seed)) throw UsageError("--seed must be a whole number >= 0");
+  applyConfig(args, table);
+  // Built before the world loads, so a bad value is reported first (the components name the field).
+  LocalMapper mapper(profile.mapper);
 
   const world::World w = world::loadWorld(args.require("--world"));
-  const LocalMapper::Params& params = profile.mapper;
+  const LocalMapper::Params& params = mapper.params();
   if (w.collidesDisc(pose.translation(), params.inflation.robot_radius_m))
     throw Error(w.source() + ": pose (" + std::to_string(pose.x) + ", " + std::to_string(pose.y) +
                 ") is in collision or off the map for a robot of radius " +
@@ -72,15 +77,14 @@ int snapshotCommand(const std::vector<std::string>& argv) {
   Rng rng(static_cast<std::uint64_t>(seed));
   Timer sense_timer;
   sim::SensorFrame frame;
-  if (profile.lidar) {
-    sim::Lidar(caster, profile.lidar_params).capture(pose, rng, frame);
+  if (profile.usesLidar()) {
+    sim::Lidar(caster, profile.lidar).capture(pose, rng, frame);
   } else {
     sim::DepthCamera(caster, profile.camera).capture(pose, rng, frame);
   }
   const double sense_ms = sense_timer.elapsedMs();
 
   // The odometry frame is the world frame for a single snapshot (no drift).
-  LocalMapper mapper(params);
   const LocalMappingTimes t = mapper.update(frame.cloud, frame.T_W_S, pose, w.groundHeight(pose.x, pose.y));
 
   writeElevationPng(mapper, pose, out + "/elevation.png");
@@ -104,6 +108,9 @@ int snapshotCommand(const std::vector<std::string>& argv) {
   const nlohmann::json j = {
       {"world", w.name()},
       {"profile", profile.name},
+      {"config_files", args.all("--config")},
+      {"set", args.all("--set")},
+      {"params", table.toJson()},
       {"pose", {pose.x, pose.y, pose.yaw}},
       {"seed", static_cast<std::uint64_t>(seed)},
       {"window", {{"size_cells", g.size}, {"resolution_m", g.resolution_m}, {"origin", {g.origin_O.x(), g.origin_O.y()}}}},

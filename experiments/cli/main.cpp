@@ -16,8 +16,10 @@ const char* kUsage =
     "commands:\n"
     "  world info WORLD [--cell-size M]     load a world and print its bounds and cell counts (JSON)\n"
     "  world render WORLD --out FILE.png    top-down picture of the ground truth\n"
-    "  mapping-bench --world WORLD --out DIR  local map vs OctoMap on the same frames (JSON)\n"
-    "  snapshot --world WORLD --pose X,Y,YAW --out DIR   one sensing, the local map layers as PNG and JSON\n"
+    "  mapping-bench --world WORLD [--config FILE] [--set k=v]... --out DIR\n"
+    "                                          local map vs OctoMap on the same frames (JSON)\n"
+    "  snapshot --world WORLD --pose X,Y,YAW [--config FILE] [--set k=v]... --out DIR\n"
+    "                                          one sensing, the local map layers as PNG and JSON\n"
     "WORLD is a file (.world/.sdf, .yaml, .map, .pcd, .bt) or scene:NAME, optionally followed by\n"
     "?key=value&... loader parameters. 'hitmap <command> --help' for details.\n";
 

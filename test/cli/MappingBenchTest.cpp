@@ -127,7 +127,7 @@ TEST(MappingBench, BadInputExitsTwoWithOneLine) {
   expectRefused(with({"--frames", "ten"}), "--frames 'ten' is not an integer");
   expectRefused(with({"--seed", "1.5"}), "--seed '1.5' is not an integer");
   expectRefused(with({"--speed", "2"}), "--speed");
-  expectRefused(with({"--config", "x.yaml"}), "--config FILE is not implemented");
+  expectRefused(with({"--config", "x.yaml"}), "x.yaml: cannot open the config file");
   expectRefused({"mapping-bench", "--out", out}, "--world");
   expectRefused(with({"--start", "1,2,3,4"}), "--start '1,2,3,4' is not X,Y or X,Y,YAW");
   expectRefused(with({"--start", "-50,-50"}), "outside the world");

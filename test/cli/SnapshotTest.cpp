@@ -96,6 +96,6 @@ TEST(Snapshot, BadInputExitsTwoWithOneLine) {
   expectBad({"--world", "scene:bugtrap", "--pose", "0,0,0", "--out", out}, "in collision");  // the outer wall
   expectBad({"--world", "scene:bugtrap", "--pose", "7.5,4.5,0", "--profile", "fast", "--out", out}, "--profile");
   expectBad({"--world", "scene:bugtrap", "--pose", "7.5,4.5,0"}, "--out");
-  expectBad({"--world", "scene:bugtrap", "--pose", "7.5,4.5,0", "--out", out, "--set", "a=1"}, "not supported");
+  expectBad({"--world", "scene:bugtrap", "--pose", "7.5,4.5,0", "--out", out, "--set", "a=1"}, "unknown key 'a'");
   expectBad({"--world", dir.file("missing.yaml"), "--pose", "1,1,0", "--out", out}, "missing.yaml");
 }

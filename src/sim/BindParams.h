@@ -1,0 +1,18 @@
+#pragma once
+
+#include <string>
+
+#include "hitmap/io/ParamTable.h"
+#include "hitmap/sim/DepthCamera.h"
+#include "hitmap/sim/DiffDriveRobot.h"
+#include "hitmap/sim/Lidar.h"
+
+namespace hitmap::sim {
+
+// Bind every field of a sensor or robot Params struct under prefix ("camera" -> "camera.width"); the keys are
+// the field names (DESIGN 4). The struct must outlive the table; the constructors still validate the values.
+void bindParams(io::ParamTable& table, const std::string& prefix, DepthCamera::Params& p);
+void bindParams(io::ParamTable& table, const std::string& prefix, Lidar::Params& p);
+void bindParams(io::ParamTable& table, const std::string& prefix, DiffDriveRobot::Params& p);
+
+}  // namespace hitmap::sim
