@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "hitmap/common/Types.h"
@@ -24,19 +25,43 @@ struct OccupancyGrid {
   std::vector<std::uint8_t> free;
   std::vector<std::uint8_t> free_optimistic;
   double robot_radius_m = 0.0;
+  // free was computed with Unknown cells inflated like obstacles (Inflation::Params::unknown_is_obstacle): then
+  // a free cell is also farther than robot_radius_m from every Unknown cell centre (free_optimistic still
+  // ignores Unknown cells). The FCL checker reads it to apply the same rule with the robot's disc.
+  bool unknown_inflated = false;
 
   // The cell holding p_O is free (free_optimistic when optimistic); false outside the window.
   bool isFree(const Vec2& p_O, bool optimistic = false) const;
   std::size_t memoryBytes() const;
 };
 
-// Fills out from a classification and the Inflation computed from it (same grid); reuses out's buffers.
-// Throws hitmap::Error when the sizes disagree.
+// Throws hitmap::Error, its message starting with `who`, unless map is usable: a window of size > 0 with a finite,
+// positive resolution, and classes, free and free_optimistic of grid.cellCount() cells each.
+void checkOccupancyGrid(const OccupancyGrid& map, const std::string& who);
+
+// Fills out from a classification and the Inflation computed from it (same grid); reuses out's buffers (it
+// allocates only when out is new or the window size changed, and on every call when the Inflation inflates
+// Unknown cells: free_optimistic then needs a second distance transform without them).
+// Throws hitmap::Error when the sizes disagree or a cell the Inflation calls free is not Traversable in classes.
 void makeOccupancyGrid(const std::vector<CellClass>& classes, const Inflation& inflation, OccupancyGrid& out);
 
 // True when every cell that the segment a_O-b_O passes through (its supercover: each cell whose closed
 // square the segment touches, so a segment through a cell corner checks all four cells) is free in the
 // sense of isFree(.., optimistic). False when any part lies outside the window. a == b checks one cell.
+// Ties are decided with a tolerance of kSupercoverTolerance cells: a cell counts as touched when the segment
+// comes within that distance of its square (per axis), so a centre-to-centre diagonal through cell corners, or
+// a segment along a grid line, checks the cells on both sides whatever the rounding of its coordinates.
+// Cells outside the window that only the tolerance (or a segment along the window's lower or left edge) touches
+// are ignored. An integer walk over the cells in the order the segment meets them; no allocation.
 bool segmentIsFree(const OccupancyGrid& map, const Vec2& a_O, const Vec2& b_O, bool optimistic = false);
+
+constexpr double kSupercoverTolerance = 1e-6;  // cells
+
+// The same walk, for a motion validator's last valid state: true when segmentIsFree(map, a_O, b_O, optimistic).
+// Otherwise t_contact is the parameter in [0, 1] along a_O -> b_O at which the segment (widened by the
+// tolerance) first touches a cell that is not free, or leaves the window; the point there lies in a free
+// cell, unless t_contact == 0 because a_O itself is outside the window or not free.
+bool segmentFreeUntil(const OccupancyGrid& map, const Vec2& a_O, const Vec2& b_O, bool optimistic,
+                      double& t_contact);
 
 }  // namespace hitmap::map
