@@ -1,0 +1,213 @@
+#include "hitmap/topology/LocalArea.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <unordered_map>
+
+#include "hitmap/common/Error.h"
+
+namespace hitmap::topology {
+
+LocalArea::LocalArea(const Params& params) : params_(params) {
+  if (params.hops < 0) throw Error("LocalArea: hops must be >= 0, got " + std::to_string(params.hops));
+}
+
+void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const map::OccupancyGrid* map) {
+  nodes_.clear();
+  edges_.clear();
+  submaps_.clear();
+  cleared_ = 0;
+  if (topology.submapCount() > 0) submaps_ = topology.within(topology.currentId(), params_.hops);
+
+  // Live vertices first, then each merged submap's vertices in one block.
+  std::unordered_map<std::uint32_t, std::uint32_t> live_node;
+  for (const roadmap::RoadmapVertex& v : live.vertices()) {
+    live_node[v.uid] = static_cast<std::uint32_t>(nodes_.size());
+    nodes_.push_back({VertexRef{VertexRef::kLive, v.uid}, v.position_O, v.frontier});
+  }
+  auto addEdge = [&](std::uint32_t a, std::uint32_t b, LocalAreaEdgeKind kind) {
+    edges_.push_back({a, b, static_cast<float>((nodes_[a].position_O - nodes_[b].position_O).norm()), kind});
+  };
+  for (const roadmap::RoadmapEdge& e : live.edges()) addEdge(live_node.at(e.a), live_node.at(e.b), LocalAreaEdgeKind::Live);
+
+  std::unordered_map<int, std::uint32_t> base;  // submap id -> node index of its vertex 0
+  for (int id : submaps_) {
+    const auto s = topology.submap(id);
+    const Pose2 T_O_M = topology.anchorInOdometry(id);
+    base[id] = static_cast<std::uint32_t>(nodes_.size());
+    for (std::uint32_t i = 0; i < s->vertexCount(); ++i)
+      nodes_.push_back({VertexRef{id, i}, T_O_M * s->positionInAnchor(i), topology.isFrontier(id, i)});
+    for (const auto& [a, b] : s->edges()) addEdge(base[id] + a, base[id] + b, LocalAreaEdgeKind::Submap);
+  }
+  auto nodeOf = [&](const VertexRef& r, std::uint32_t& out) {
+    if (r.isLive()) {
+      auto it = live_node.find(r.index);
+      if (it == live_node.end()) return false;
+      out = it->second;
+      return true;
+    }
+    auto it = base.find(r.submap);
+    if (it == base.end()) return false;
+    out = it->second + r.index;
+    return true;
+  };
+  for (int id : submaps_)
+    for (std::uint32_t e : topology.crossEdgesOf(id)) {
+      const CrossEdge& c = topology.crossEdges()[e];
+      if (std::min(c.a.submap, c.b.submap) != id) continue;  // listed under both ends: take it once
+      std::uint32_t a, b;
+      if (nodeOf(c.a, a) && nodeOf(c.b, b)) addEdge(a, b, LocalAreaEdgeKind::Cross);
+    }
+  for (const auto& [uid, refs] : topology.pendingEdges()) {
+    std::uint32_t a;
+    if (!nodeOf(VertexRef{VertexRef::kLive, uid}, a)) continue;
+    for (const VertexRef& r : refs) {
+      std::uint32_t b;
+      if (nodeOf(r, b)) addEdge(a, b, LocalAreaEdgeKind::Pending);
+    }
+  }
+
+  // Frontier vertices of the submaps that the merge shows to be known.
+  if (params_.clear_known_frontiers && !submaps_.empty()) {
+    // The lattice of the merged submaps (the live roadmap may not have seen a frame yet).
+    const auto first = topology.submap(submaps_.front());
+    const int k = first->cellsPerInterval();
+    const double interval = k * first->resolution();
+    const double near_m = interval * std::sqrt(2.0) / 2.0 + 1e-6;
+    // Non-frontier nodes hashed by interval-sized cells, for the neighbour rule.
+    std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> known;
+    auto code = [&](std::int64_t i, std::int64_t j) {
+      return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(i)) << 32) | static_cast<std::uint32_t>(j);
+    };
+    for (std::uint32_t n = 0; n < nodes_.size(); ++n)
+      if (!nodes_[n].frontier)
+        known[code(static_cast<std::int64_t>(std::floor(nodes_[n].position_O.x() / interval)),
+                   static_cast<std::int64_t>(std::floor(nodes_[n].position_O.y() / interval)))]
+            .push_back(n);
+    for (LocalAreaNode& node : nodes_) {
+      if (!node.frontier || node.ref.isLive()) continue;
+      bool is_known = false;
+      int ix = 0, iy = 0;
+      if (map != nullptr && map->grid.cellOf(node.position_O, ix, iy)) {
+        // The vertex's bin-sized neighbourhood in the local map: all known means nothing left to see there.
+        const int h = k / 2;
+        is_known = true;
+        for (int dy = -h; dy < k - h && is_known; ++dy)
+          for (int dx = -h; dx < k - h && is_known; ++dx) {
+            const int cx = ix + dx, cy = iy + dy;
+            is_known = map->grid.isInside(cx, cy) && map->classes[map->grid.index(cx, cy)] != map::CellClass::Unknown;
+          }
+      }
+      if (!is_known) {
+        const auto ci = static_cast<std::int64_t>(std::floor(node.position_O.x() / interval));
+        const auto cj = static_cast<std::int64_t>(std::floor(node.position_O.y() / interval));
+        for (std::int64_t j = cj - 1; j <= cj + 1 && !is_known; ++j)
+          for (std::int64_t i = ci - 1; i <= ci + 1 && !is_known; ++i) {
+            auto it = known.find(code(i, j));
+            if (it == known.end()) continue;
+            for (std::uint32_t other : it->second)
+              if (nodes_[other].ref.submap != node.ref.submap &&
+                  (nodes_[other].position_O - node.position_O).norm() <= near_m) {
+                is_known = true;
+                break;
+              }
+          }
+      }
+      if (is_known) {
+        node.frontier = false;
+        topology.clearFrontier(node.ref.submap, node.ref.index);
+        ++cleared_;
+      }
+    }
+  }
+
+  // Incidence lists (CSR).
+  offsets_.assign(nodes_.size() + 1, 0);
+  for (const LocalAreaEdge& e : edges_) {
+    ++offsets_[e.a + 1];
+    ++offsets_[e.b + 1];
+  }
+  for (std::size_t n = 0; n < nodes_.size(); ++n) offsets_[n + 1] += offsets_[n];
+  incident_.assign(offsets_.back(), 0);
+  std::vector<std::uint32_t> fill(offsets_.begin(), offsets_.end() - 1);
+  for (std::uint32_t e = 0; e < edges_.size(); ++e) {
+    incident_[fill[edges_[e].a]++] = e;
+    incident_[fill[edges_[e].b]++] = e;
+  }
+}
+
+int LocalArea::nearestNode(const Vec2& p_O) const {
+  int best = -1;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (std::size_t n = 0; n < nodes_.size(); ++n) {
+    const double d = (nodes_[n].position_O - p_O).squaredNorm();
+    if (d < best_d) {
+      best_d = d;
+      best = static_cast<int>(n);
+    }
+  }
+  return best;
+}
+
+std::vector<std::uint32_t> LocalArea::shortestPath(std::uint32_t start, std::uint32_t goal, double* length_m) const {
+  std::vector<std::uint32_t> path;
+  if (start >= nodes_.size() || goal >= nodes_.size()) return path;
+  const std::size_t n = nodes_.size();
+  std::vector<double> g(n, std::numeric_limits<double>::infinity());
+  std::vector<std::uint32_t> parent(n, std::numeric_limits<std::uint32_t>::max());
+  std::vector<std::uint8_t> closed(n, 0);
+  using Item = std::pair<double, std::uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  auto h = [&](std::uint32_t v) { return (nodes_[v].position_O - nodes_[goal].position_O).norm(); };
+  g[start] = 0.0;
+  open.push({h(start), start});
+  while (!open.empty()) {
+    const std::uint32_t v = open.top().second;
+    open.pop();
+    if (closed[v]) continue;
+    closed[v] = 1;
+    if (v == goal) break;
+    for (const std::uint32_t* e = incidentBegin(v); e != incidentEnd(v); ++e) {
+      const LocalAreaEdge& edge = edges_[*e];
+      const std::uint32_t w = edge.a == v ? edge.b : edge.a;
+      const double cost = g[v] + edge.length_m;
+      if (cost < g[w]) {
+        g[w] = cost;
+        parent[w] = v;
+        open.push({cost + h(w), w});
+      }
+    }
+  }
+  if (!closed[goal]) return path;
+  for (std::uint32_t v = goal; v != start; v = parent[v]) path.push_back(v);
+  path.push_back(start);
+  std::reverse(path.begin(), path.end());
+  if (length_m != nullptr) *length_m = g[goal];
+  return path;
+}
+
+std::vector<std::uint8_t> LocalArea::reachableFrom(std::uint32_t start) const {
+  std::vector<std::uint8_t> seen(nodes_.size(), 0);
+  if (start >= nodes_.size()) return seen;
+  std::vector<std::uint32_t> queue{start};
+  seen[start] = 1;
+  for (std::size_t q = 0; q < queue.size(); ++q)
+    for (const std::uint32_t* e = incidentBegin(queue[q]); e != incidentEnd(queue[q]); ++e) {
+      const LocalAreaEdge& edge = edges_[*e];
+      const std::uint32_t w = edge.a == queue[q] ? edge.b : edge.a;
+      if (!seen[w]) {
+        seen[w] = 1;
+        queue.push_back(w);
+      }
+    }
+  return seen;
+}
+
+std::size_t LocalArea::memoryBytes() const {
+  return sizeof(*this) + nodes_.capacity() * sizeof(LocalAreaNode) + edges_.capacity() * sizeof(LocalAreaEdge) +
+         submaps_.capacity() * sizeof(int) + (offsets_.capacity() + incident_.capacity()) * sizeof(std::uint32_t);
+}
+
+}  // namespace hitmap::topology

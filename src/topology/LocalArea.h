@@ -1,0 +1,81 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "hitmap/map/OccupancyGrid.h"
+#include "hitmap/roadmap/Roadmap.h"
+#include "hitmap/topology/Topology.h"
+
+namespace hitmap::topology {
+
+enum class LocalAreaEdgeKind : std::uint8_t {
+  Live = 0,     // between live vertices
+  Submap = 1,   // inside one frozen submap
+  Cross = 2,    // between vertices of two frozen submaps
+  Pending = 3,  // from a frozen vertex to a live one
+};
+
+struct LocalAreaNode {
+  VertexRef ref;
+  Vec2 position_O = Vec2::Zero();
+  bool frontier = false;
+};
+
+struct LocalAreaEdge {
+  std::uint32_t a = 0, b = 0;  // node indices
+  float length_m = 0.0f;
+  LocalAreaEdgeKind kind = LocalAreaEdgeKind::Live;
+};
+
+// The planning graph of HiTMap (DESIGN 5.5): the live roadmap, the current submap and its topological
+// neighbours within `hops`, merged into one graph in the odometry frame O. Its size is bounded by hops and
+// the submap size, not by the explored area: build() reads only the submaps it merges (and the edges the
+// topology keeps between them).
+//
+// Frontiers: live vertices keep the roadmap's flags; a frozen frontier vertex is cleared (for good, in the
+// Topology) when the merge shows it known - it lies in the live window on a cell whose whole lattice bin is
+// known in the local map, or a non-frontier vertex of another submap or of the live roadmap lies within half
+// a lattice diagonal of it.
+//
+// Life cycle: a value rebuilt on demand (once per planning step); build() reuses its buffers.
+class LocalArea {
+ public:
+  struct Params {
+    int hops = 1;  // topological neighbours merged (DESIGN: 1)
+    bool clear_known_frontiers = true;
+  };
+
+  explicit LocalArea(const Params& params);
+
+  // map: the current local occupancy (for clearing frontiers); may be nullptr.
+  void build(Topology& topology, const roadmap::Roadmap& live, const map::OccupancyGrid* map);
+
+  const std::vector<LocalAreaNode>& nodes() const { return nodes_; }
+  const std::vector<LocalAreaEdge>& edges() const { return edges_; }
+  const std::vector<int>& submaps() const { return submaps_; }
+  std::size_t frontiersCleared() const { return cleared_; }
+  // Edges of node n: edges()[incident(n)[m]] for m in [0, degree).
+  const std::uint32_t* incidentBegin(std::uint32_t n) const { return incident_.data() + offsets_[n]; }
+  const std::uint32_t* incidentEnd(std::uint32_t n) const { return incident_.data() + offsets_[n + 1]; }
+
+  // The node nearest to p_O (-1 when empty).
+  int nearestNode(const Vec2& p_O) const;
+  // A* over the graph (Euclidean heuristic): node indices from start to goal, empty when unreachable.
+  std::vector<std::uint32_t> shortestPath(std::uint32_t start, std::uint32_t goal, double* length_m = nullptr) const;
+  // Nodes reachable from start.
+  std::vector<std::uint8_t> reachableFrom(std::uint32_t start) const;
+
+  std::size_t memoryBytes() const;
+
+ private:
+  Params params_;
+  std::vector<LocalAreaNode> nodes_;
+  std::vector<LocalAreaEdge> edges_;
+  std::vector<int> submaps_;
+  std::vector<std::uint32_t> offsets_, incident_;
+  std::size_t cleared_ = 0;
+};
+
+}  // namespace hitmap::topology

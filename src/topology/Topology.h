@@ -1,0 +1,143 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "hitmap/common/Pose2.h"
+#include "hitmap/roadmap/Roadmap.h"
+#include "hitmap/topology/PoseGraph.h"
+#include "hitmap/topology/Submap.h"
+
+namespace hitmap::topology {
+
+// A roadmap vertex wherever it lives: vertex `index` of submap `submap`, or the live vertex with uid `index`
+// (submap == kLive).
+struct VertexRef {
+  static constexpr std::int32_t kLive = -1;
+  std::int32_t submap = kLive;
+  std::uint32_t index = 0;
+  bool isLive() const { return submap == kLive; }
+  bool operator==(const VertexRef& o) const { return submap == o.submap && index == o.index; }
+};
+
+// Sequential: consecutive submaps; Loop: a validated loop; Adjacent: other submaps that roadmap edges join
+// (a vertex frozen into one while its neighbour, still live, later froze into another).
+enum class SubmapEdgeKind : std::uint8_t { Sequential = 0, Loop = 1, Adjacent = 2 };
+
+// A global edge of the topology: submaps a < b are joined.
+struct SubmapEdge {
+  int a = 0, b = 0;
+  SubmapEdgeKind kind = SubmapEdgeKind::Sequential;
+};
+
+// A roadmap edge between vertices of two different submaps (the paper's incremental edges, Fig. 3).
+struct CrossEdge {
+  VertexRef a, b;
+};
+
+// What became of one loop candidate.
+struct LoopRecord {
+  int from = -1, to = -1;        // the candidate's submap and the current one
+  std::uint32_t frame = 0;
+  bool accepted = false;
+  int connections = 0;           // vertex pairs the validator connected
+  std::string reason;            // why it was rejected (empty when accepted)
+};
+
+// The global layer of HiTMap (DESIGN 5.5): submaps as vertices, sequential and loop edges, the roadmap
+// edges that cross submaps, and the SE2 pose graph over the anchors.
+//
+// Frames: O is the odometry frame (the local map's), G the pose graph's (G = O until the first correction).
+// Submap i keeps its anchor T_O_Mi from creation; the graph holds the estimate T_G_Mi. The live window is
+// tied to the current submap c, whose vertices and the live ones must stay consistent, so a submap's vertices
+// are placed in O by T_O_Mi(now) = T_O_Mc * T_G_Mc^-1 * T_G_Mi. A correction changes T_G_* only: every vertex
+// moves rigidly with its anchor, and the current submap (and with it the live window) does not move in O.
+//
+// Life cycle (one frame, called by the HiTMap facade): advance() with the odometry pose (starts submap 0 on
+// the first call, a new one after every submap_interval_m of travel; the previous one is then frozen), then
+// freeze() with the roadmap's update of the same frame. Loops: addLoop() for every candidate, correct() to
+// solve the pose graph. Frozen submaps are handed out as shared_ptr<const Submap> and never change.
+class Topology {
+ public:
+  struct Params {
+    double submap_interval_m = 5.0;  // travel between submaps (paper: sim 5, real 10)
+    // A rejected loop candidate still constrains the poses (its relative pose is measured), trusted this
+    // many times less than an accepted one (its sigmas are multiplied by it).
+    double rejected_loop_sigma_scale = 3.0;
+    PoseGraph::Params pose_graph;
+  };
+
+  explicit Topology(const Params& params);  // throws hitmap::Error for a non-positive interval
+
+  const Params& params() const { return params_; }
+
+  // Adds the travel from the last pose; starts a submap when due. Returns true when one was started.
+  // k and resolution_m are the roadmap's lattice (for the submap's compact storage).
+  bool advance(const Pose2& T_O_B, std::uint32_t frame, int cells_per_interval, double resolution_m);
+  // Freezes the roadmap's leaving vertices into the current submap, their edges into it or into cross edges,
+  // and keeps edges to still-live vertices as pending until those freeze (or vanish: removed_uids).
+  void freeze(const roadmap::RoadmapUpdate& update);
+
+  int currentId() const { return static_cast<int>(submaps_.size()) - 1; }
+  std::size_t submapCount() const { return submaps_.size(); }
+  std::shared_ptr<const Submap> submap(int id) const;
+  const std::vector<SubmapEdge>& edges() const { return edges_; }
+  // Submaps joined to id by a topology edge.
+  std::vector<int> neighbours(int id) const;
+  // Submaps within hops topology edges of id, id first, then by hop count and id.
+  std::vector<int> within(int id, int hops) const;
+  const std::vector<CrossEdge>& crossEdges() const { return cross_edges_; }
+  // Indices into crossEdges() of the edges with an end in submap id.
+  const std::vector<std::uint32_t>& crossEdgesOf(int id) const;
+  // Edges from frozen vertices to live ones, by live uid.
+  const std::unordered_map<std::uint32_t, std::vector<VertexRef>>& pendingEdges() const { return pending_; }
+
+  // T_O_Mi as the local map sees it now (see the class comment), and the pose graph's estimate T_G_Mi.
+  Pose2 anchorInOdometry(int id) const;
+  const Pose2& anchorEstimate(int id) const { return graph_.anchor(id); }
+  // A frozen vertex's position in O now.
+  Vec2 positionInOdometry(int submap, std::uint32_t index) const;
+
+  // Records a loop candidate between submap `from` and the current one, measured T_from_current, and adds its
+  // constraint to the pose graph (a rejected one with rejected_loop_sigma_scale); an accepted one also
+  // adds a topology edge and the given vertex connections as cross/pending edges.
+  void addLoop(const LoopRecord& record, const Pose2& T_from_current, const std::vector<CrossEdge>& connections);
+  const std::vector<LoopRecord>& loops() const { return loops_; }
+  // Solves the pose graph (anchors only).
+  PoseGraph::Summary correct();
+  const PoseGraph& poseGraph() const { return graph_; }
+
+  // Frontier bookkeeping on frozen vertices: cleared flags live here, not in the immutable submaps.
+  bool isFrontier(int submap, std::uint32_t index) const;
+  void clearFrontier(int submap, std::uint32_t index);
+  std::size_t frontierCount() const;  // frozen frontier vertices not cleared
+
+  // Bytes of the stored layer (submaps, cross and pending edges, loops, pose graph).
+  std::size_t memoryBytes() const;
+
+ private:
+  void addSubmapEdge(int a, int b, SubmapEdgeKind kind);
+  void addCrossEdge(const VertexRef& a, const VertexRef& b);
+
+  Params params_;
+  std::vector<std::shared_ptr<Submap>> submaps_;
+  std::vector<SubmapEdge> edges_;
+  std::vector<std::vector<int>> adjacency_;  // per submap, its neighbours
+  std::vector<CrossEdge> cross_edges_;
+  std::vector<std::vector<std::uint32_t>> cross_by_submap_;
+  std::unordered_map<std::uint32_t, std::vector<VertexRef>> pending_;
+  std::vector<LoopRecord> loops_;
+  std::vector<std::vector<bool>> cleared_;  // per submap, per vertex: frontier cleared
+  PoseGraph graph_;
+  Pose2 last_pose_;
+  bool has_pose_ = false;
+  double travelled_m_ = 0.0;  // since the current submap started
+  // Scratch of freeze(): leaving uid -> its new frozen reference.
+  std::unordered_map<std::uint32_t, VertexRef> frozen_now_;
+};
+
+}  // namespace hitmap::topology

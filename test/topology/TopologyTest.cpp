@@ -1,0 +1,262 @@
+#include "hitmap/topology/Topology.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hitmap/common/Error.h"
+#include "hitmap/topology/LocalArea.h"
+#include "hitmap/topology/LoopValidator.h"
+#include "hitmap/topology/Submap.h"
+#include "support/OccupancyMaps.h"
+
+using hitmap::Pose2;
+using hitmap::Vec2;
+using hitmap::Vec2i;
+using hitmap::map::CellClass;
+using hitmap::roadmap::BinKey;
+using hitmap::roadmap::Roadmap;
+using hitmap::roadmap::RoadmapEdge;
+using hitmap::roadmap::RoadmapUpdate;
+using hitmap::roadmap::RoadmapVertex;
+using hitmap::topology::LocalArea;
+using hitmap::topology::LoopValidator;
+using hitmap::topology::Submap;
+using hitmap::topology::SubmapEdgeKind;
+using hitmap::topology::Topology;
+using hitmap::topology::VertexRef;
+
+namespace {
+
+constexpr int kK = 3;  // cells per lattice interval (0.3 m at 0.1 m)
+constexpr double kRes = 0.1;
+
+// A live vertex on cell (cx, cy) of bin b (the bin's lattice point is cell (3 b.i, 3 b.j)).
+RoadmapVertex vertex(std::uint32_t uid, int cx, int cy, bool frontier = false) {
+  RoadmapVertex v;
+  v.uid = uid;
+  v.cell = Vec2i(cx, cy);
+  v.bin = BinKey{static_cast<std::int32_t>(std::floor((cx + 1) / 3.0)), static_cast<std::int32_t>(std::floor((cy + 1) / 3.0))};
+  v.position_O = Vec2((cx + 0.5) * kRes, (cy + 0.5) * kRes);
+  v.frontier = frontier;
+  v.last_seen_frame = 7;
+  return v;
+}
+
+std::set<std::pair<std::uint32_t, std::uint32_t>> edgeSet(const Submap& s) {
+  std::set<std::pair<std::uint32_t, std::uint32_t>> out;
+  for (auto [a, b] : s.edges()) out.insert(std::minmax(a, b));
+  return out;
+}
+
+}  // namespace
+
+TEST(Submap, StoresVerticesInTenBytesAndDecodesPositionsAndEdgesExactly) {
+  static_assert(sizeof(Submap::Vertex) == 10, "compact vertex");
+  const Pose2 anchor(1.3, -0.4, 0.7);
+  Submap s(4, anchor, kK, kRes, BinKey{1, -1}, 5);
+  // Lattice-point vertices in bins (0,0), (1,0), (1,1); a snapped one in bin (0,1); a second lattice-point
+  // vertex in bin (1,0) (a revisit within the submap).
+  const std::vector<RoadmapVertex> in = {vertex(1, 0, 0, true), vertex(2, 3, 0), vertex(3, 3, 3), vertex(4, 1, 2),
+                                         vertex(5, 3, 0)};
+  for (const auto& v : in) s.addVertex(v);
+  s.addEdge(0, 1);  // lattice bits
+  s.addEdge(1, 2);
+  s.addEdge(0, 2);
+  s.addEdge(0, 3);  // snapped end: explicit
+  s.addEdge(4, 2);  // a non-primary end: explicit
+  s.addEdge(0, 1);  // again: no second edge
+  EXPECT_EQ(s.edgeCount(), 5u);
+  EXPECT_EQ(edgeSet(s), (std::set<std::pair<std::uint32_t, std::uint32_t>>{{0, 1}, {1, 2}, {0, 2}, {0, 3}, {2, 4}}));
+  for (std::uint32_t i = 0; i < in.size(); ++i) {
+    EXPECT_EQ(s.cellAtFreezing(i), in[i].cell);
+    EXPECT_LT((s.positionAtFreezing(i) - in[i].position_O).norm(), 1e-12);
+    EXPECT_LT((anchor * s.positionInAnchor(i) - in[i].position_O).norm(), 1e-12);
+    EXPECT_EQ(s.lastSeenFrame(i), 7u);
+  }
+  EXPECT_TRUE(s.isFrontier(0));
+  EXPECT_FALSE(s.isFrontier(1));
+  s.finish();
+  EXPECT_EQ(edgeSet(s).size(), 5u);  // decoding needs no building index
+  EXPECT_LT(s.memoryBytes(), sizeof(Submap) + 5 * 10 + 2 * 8 + 64);
+  EXPECT_THROW(s.addEdge(0, 9), hitmap::Error);
+  EXPECT_THROW(s.addVertex(vertex(9, 3 * 40000, 0)), hitmap::Error);  // beyond the int16 bin offset
+}
+
+TEST(Topology, StartsASubmapEveryIntervalOfTravelAndJoinsConsecutiveOnes) {
+  Topology::Params p;
+  p.submap_interval_m = 5.0;
+  Topology t(p);
+  int started = 0;
+  for (int i = 0; i <= 120; ++i) started += t.advance(Pose2(0.1 * i, 0.0, 0.0), i, kK, kRes);  // 12 m
+  EXPECT_EQ(started, 3);  // at 0, 5 and 10 m
+  EXPECT_EQ(t.submapCount(), 3u);
+  EXPECT_NEAR(t.submap(1)->anchorOdometry().x, 5.0, 1e-9);
+  EXPECT_EQ(t.neighbours(1), (std::vector<int>{0, 2}));
+  EXPECT_EQ(t.within(0, 1), (std::vector<int>{0, 1}));
+  EXPECT_EQ(t.within(0, 2), (std::vector<int>{0, 1, 2}));
+  for (int i = 0; i < 3; ++i) EXPECT_LT((t.anchorInOdometry(i).translation() - t.submap(i)->anchorOdometry().translation()).norm(), 1e-12);
+  EXPECT_THROW(t.submap(3), hitmap::Error);
+  EXPECT_THROW(Topology(Topology::Params{0.0, 3.0, {}}), hitmap::Error);
+}
+
+TEST(Topology, FreezeKeepsEdgesInsideTheSubmapPendingToLiveVerticesAndCrossingWhenTheyFreezeLater) {
+  Topology t(Topology::Params{});
+  t.advance(Pose2(), 1, kK, kRes);
+  // Frame A: vertices 1, 2 leave (edge 1-2 inside; edge 2-3 to the live vertex 3; edge 1-4 to live 4).
+  RoadmapUpdate a;
+  a.leaving_vertices = {vertex(1, 0, 0), vertex(2, 3, 0)};
+  a.leaving_edges = {{1, 2, 0.3f}, {2, 3, 0.3f}, {1, 4, 0.3f}};
+  t.freeze(a);
+  EXPECT_EQ(t.submap(0)->vertexCount(), 2u);
+  EXPECT_EQ(t.submap(0)->edgeCount(), 1u);
+  EXPECT_EQ(t.pendingEdges().size(), 2u);
+  // Vertex 4 vanishes while live; a new submap starts; then 3 leaves into submap 1.
+  RoadmapUpdate b;
+  b.removed_uids = {4};
+  t.freeze(b);
+  EXPECT_EQ(t.pendingEdges().count(4), 0u);
+  t.advance(Pose2(6.0, 0.0, 0.0), 2, kK, kRes);
+  RoadmapUpdate c;
+  c.leaving_vertices = {vertex(3, 6, 0)};
+  t.freeze(c);
+  EXPECT_TRUE(t.pendingEdges().empty());
+  ASSERT_EQ(t.crossEdges().size(), 1u);
+  const auto& e = t.crossEdges().front();
+  EXPECT_EQ(e.a, (VertexRef{0, 1}));
+  EXPECT_EQ(e.b, (VertexRef{1, 0}));
+  EXPECT_EQ(t.crossEdgesOf(0), (std::vector<std::uint32_t>{0}));
+  EXPECT_EQ(t.crossEdgesOf(1), (std::vector<std::uint32_t>{0}));
+  EXPECT_EQ(t.neighbours(0), (std::vector<int>{1}));
+}
+
+TEST(Topology, ACorrectionMovesOlderSubmapsRigidlyAndKeepsTheCurrentOneWhereTheLiveWindowIs) {
+  Topology t(Topology::Params{});
+  t.advance(Pose2(), 1, kK, kRes);
+  RoadmapUpdate a;
+  a.leaving_vertices = {vertex(1, 0, 0), vertex(2, 3, 3)};
+  t.freeze(a);
+  t.advance(Pose2(5.5, 0.2, 0.1), 2, kK, kRes);
+  // A loop from submap 0 saying the current anchor sits 0.5 m further east and turned: the graph moves.
+  hitmap::topology::LoopRecord r;
+  r.from = 0;
+  r.to = 1;
+  r.accepted = false;
+  t.addLoop(r, Pose2(6.0, 0.2, 0.15), {});
+  const Vec2 p0 = t.positionInOdometry(0, 0), p1 = t.positionInOdometry(0, 1);
+  const Pose2 before0 = t.anchorInOdometry(0), before1 = t.anchorInOdometry(1);
+  const auto summary = t.correct();
+  EXPECT_GT(summary.iterations, 0);
+  const Pose2 delta = t.anchorInOdometry(0) * before0.inverse();
+  EXPECT_GT(delta.translation().norm() + std::abs(delta.yaw), 1e-3) << "submap 0 moved in O";
+  EXPECT_LT((t.positionInOdometry(0, 0) - delta * p0).norm(), 1e-9);
+  EXPECT_LT((t.positionInOdometry(0, 1) - delta * p1).norm(), 1e-9);
+  EXPECT_LT((t.anchorInOdometry(1).translation() - before1.translation()).norm(), 1e-9);
+  EXPECT_EQ(t.loops().size(), 1u);
+  EXPECT_TRUE(t.edges().size() == 1u && t.edges()[0].kind == SubmapEdgeKind::Sequential)
+      << "a rejected loop adds no topology edge";
+}
+
+namespace {
+
+// A live roadmap and a topology over one synthetic map, as the HiTMap facade would hold them.
+struct Scene {
+  hitmap::map::OccupancyGrid map;
+  Roadmap roadmap{Roadmap::Params{0.3}};
+  Topology topology{Topology::Params{}};
+};
+
+}  // namespace
+
+TEST(LocalArea, MergesTheLiveRoadmapTheCurrentSubmapAndItsNeighboursAndFindsPaths) {
+  Scene s;
+  const auto open = [](int, int) { return CellClass::Traversable; };
+  s.topology.advance(Pose2(), 1, kK, kRes);
+  // Drive east 3 windows' worth in steps of 3 cells: bins leave the window and freeze.
+  for (int step = 0; step <= 40; ++step) {
+    const Vec2i origin(-25 + 3 * step, -25);
+    s.map = hitmap::test::makeMap(50, kRes, origin, open);
+    const double x = (origin.x() + 25) * kRes;
+    s.topology.advance(Pose2(x, 0.0, 0.0), 2 + step, kK, kRes);
+    s.topology.freeze(s.roadmap.update(s.map, nullptr, 2 + step, s.topology.currentId()));
+  }
+  ASSERT_GE(s.topology.submapCount(), 3u);
+  LocalArea all(LocalArea::Params{100, false});
+  all.build(s.topology, s.roadmap, &s.map);
+  LocalArea near(LocalArea::Params{1, false});
+  near.build(s.topology, s.roadmap, &s.map);
+  EXPECT_EQ(near.submaps(), s.topology.within(s.topology.currentId(), 1));
+  EXPECT_LT(near.nodes().size(), all.nodes().size());
+  // The whole explored strip is one connected graph: from the first frozen vertex to a live one.
+  std::uint32_t first_frozen = 0, live = 0;
+  for (std::uint32_t n = 0; n < all.nodes().size(); ++n) {
+    if (all.nodes()[n].ref == (VertexRef{0, 0})) first_frozen = n;
+    if (all.nodes()[n].ref.isLive()) live = n;
+  }
+  double length = 0.0;
+  const auto path = all.shortestPath(first_frozen, live, &length);
+  ASSERT_FALSE(path.empty());
+  const double straight = (all.nodes()[first_frozen].position_O - all.nodes()[live].position_O).norm();
+  EXPECT_GE(length, straight - 1e-9);
+  EXPECT_LE(length, straight * 1.09);  // 8-connected lattice: at most 1.082 times the straight line
+  for (std::size_t i = 1; i < path.size(); ++i)
+    EXPECT_LE((all.nodes()[path[i]].position_O - all.nodes()[path[i - 1]].position_O).norm(), 0.3 * std::sqrt(2.0) + 1e-6);
+  const auto reach = all.reachableFrom(live);
+  EXPECT_EQ(std::count(reach.begin(), reach.end(), 1), static_cast<long>(all.nodes().size()));
+}
+
+TEST(LocalArea, ClearsFrozenFrontierVerticesThatTheLiveMapShowsKnown) {
+  Scene s;
+  s.topology.advance(Pose2(), 1, kK, kRes);
+  RoadmapUpdate u;
+  u.leaving_vertices = {vertex(1, 0, 0, true), vertex(2, 30, 0, true)};  // one inside the next window, one far
+  s.topology.freeze(u);
+  EXPECT_EQ(s.topology.frontierCount(), 2u);
+  // The live window now covers cell (0, 0) and it is all known; cell 30 lies outside it.
+  s.map = hitmap::test::makeMap(20, kRes, Vec2i(-10, -10), [](int, int) { return CellClass::Traversable; });
+  LocalArea area(LocalArea::Params{});
+  area.build(s.topology, s.roadmap, &s.map);
+  EXPECT_EQ(area.frontiersCleared(), 1u);
+  EXPECT_FALSE(s.topology.isFrontier(0, 0));
+  EXPECT_TRUE(s.topology.isFrontier(0, 1));
+  EXPECT_EQ(s.topology.frontierCount(), 1u);
+}
+
+TEST(LoopValidator, AcceptsARevisitAndRejectsACandidateBehindAWallNamingWhy) {
+  // Submap 0 was built on the south side of a wall (global rows >= 8 are beyond it); the robot is back there.
+  const auto world = [](int, int gy) { return gy == 8 ? CellClass::NonTraversable : CellClass::Traversable; };
+  Scene s;
+  s.map = hitmap::test::makeMap(50, kRes, Vec2i(-25, -25), world);
+  hitmap::frontier::FrontierDetector detector(hitmap::frontier::FrontierDetector::Params{});
+  hitmap::frontier::FrontierResult fr;
+  detector.update(s.map.grid, s.map.classes, s.map.free, 25, 25, fr);
+  s.roadmap.update(s.map, &fr, 1, 0);
+  s.topology.advance(Pose2(), 1, kK, kRes);
+  Submap south(0, Pose2(), kK, kRes, BinKey{0, 0}, 1), north(1, Pose2(), kK, kRes, BinKey{0, 0}, 1);
+  for (int i = -3; i <= 3; ++i) {
+    south.addVertex(vertex(10 + i, 3 * i, -6));
+    north.addVertex(vertex(20 + i, 3 * i, 15));
+  }
+  LoopValidator v(LoopValidator::Params{});
+  hitmap::roadmap::GridEdgeValidator grid;
+  const auto ok = v.validate(south, Pose2(), Vec2(0.05, 0.05), s.roadmap, s.map, grid);
+  EXPECT_TRUE(ok.accepted) << ok.reason;
+  EXPECT_EQ(ok.connections, 7);
+  EXPECT_EQ(ok.links.size(), 7u);
+  // The north submap's vertices land on free floor behind the wall: those live vertices are not reachable.
+  const auto bad = v.validate(north, Pose2(), Vec2(0.05, 0.05), s.roadmap, s.map, grid);
+  EXPECT_FALSE(bad.accepted);
+  EXPECT_EQ(bad.connections, 0);
+  EXPECT_EQ(bad.on_free, 7);
+  EXPECT_NE(bad.reason.find("connect to the robot's roadmap"), std::string::npos) << bad.reason;
+  // Placed off the map entirely.
+  const auto away = v.validate(south, Pose2(40.0, 0.0, 0.0), Vec2(0.05, 0.05), s.roadmap, s.map, grid);
+  EXPECT_FALSE(away.accepted);
+  EXPECT_NE(away.reason.find("inside the local map"), std::string::npos) << away.reason;
+  EXPECT_THROW(LoopValidator(LoopValidator::Params{0, 0.0, 0.0}), hitmap::Error);
+}
