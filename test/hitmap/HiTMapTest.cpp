@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -22,6 +23,7 @@ using hitmap::HiTMap;
 using hitmap::Pose2;
 using hitmap::Rng;
 using hitmap::Vec2;
+using hitmap::Vec2i;
 using hitmap::topology::LocalAreaEdgeKind;
 
 namespace {
@@ -137,7 +139,34 @@ TEST(HiTMap, NoRoadmapEdgeLiveOrFrozenCrossesAGroundTruthObstacle) {
     const auto poses = routePoses(d.world, {q.start, q.goal}, 0.13);
     double length = 0.0;
     for (std::size_t i = 1; i < poses.size(); ++i) length += (poses[i].translation() - poses[i - 1].translation()).norm();
-    d.run(poses, DriveOptions{});
+    // Coverage on the way (every 25th frame): each cell the wave reached from the robot, in a live bin, lies
+    // within half a lattice diagonal of a live vertex (vertices stand only where the wave reached, so the
+    // vertex is in the cell's own component).
+    std::size_t covered_checks = 0;
+    d.run(poses, DriveOptions{}, [&](std::size_t i) {
+      if (i % 25 != 0) return;
+      const auto& occ = d.map->occupancy();
+      const auto& fr = d.map->mapper().frontiers();
+      const auto vs = d.map->roadmap().vertices();
+      const int k = d.map->roadmap().cellsPerInterval(), h = k / 2, n = occ.grid.size;
+      const Vec2i o(static_cast<int>(std::lround(occ.grid.origin_O.x() / occ.grid.resolution_m)),
+                    static_cast<int>(std::lround(occ.grid.origin_O.y() / occ.grid.resolution_m)));
+      const double radius = k * occ.grid.resolution_m * std::sqrt(2.0) / 2.0 + 1e-9;
+      for (int iy = 0; iy < n; ++iy)
+        for (int ix = 0; ix < n; ++ix) {
+          const std::size_t c = occ.grid.index(ix, iy);
+          if (!occ.free[c] || !fr.isReached(c)) continue;
+          const int bx = static_cast<int>(std::floor((o.x() + ix + h) / static_cast<double>(k)));
+          const int by = static_cast<int>(std::floor((o.y() + iy + h) / static_cast<double>(k)));
+          if (k * bx - h < o.x() || k * bx - h + k > o.x() + n || k * by - h < o.y() || k * by - h + k > o.y() + n)
+            continue;  // not a live bin
+          const Vec2 p = occ.grid.cellCenter(ix, iy);
+          const bool covered = std::any_of(vs.begin(), vs.end(), [&](const auto& v) { return (v.position_O - p).norm() <= radius; });
+          ASSERT_TRUE(covered) << "frame " << i << ": reached cell " << p.transpose() << " has no vertex within " << radius;
+          ++covered_checks;
+        }
+    });
+    EXPECT_GT(covered_checks, 1000u);
     const auto& t = d.map->topology();
     // A submap every 5 m of travel (the first at the start).
     EXPECT_NEAR(static_cast<double>(t.submapCount()), std::floor(length / 5.0) + 1.0, 1.0) << length << " m";
