@@ -54,19 +54,16 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
     return true;
   };
   for (int id : submaps_)
-    for (std::uint32_t e : topology.crossEdgesOf(id)) {
-      const CrossEdge& c = topology.crossEdges()[e];
-      if (std::min(c.a.submap, c.b.submap) != id) continue;  // listed under both ends: take it once
-      std::uint32_t a, b;
-      if (nodeOf(c.a, a) && nodeOf(c.b, b)) addEdge(a, b, LocalAreaEdgeKind::Cross);
+    for (std::uint32_t l : topology.linksOf(id)) {
+      const SubmapLink& link = topology.links()[l];
+      if (link.a != id) continue;  // listed under both ends: take it once
+      auto other = base.find(link.b);
+      if (other == base.end()) continue;
+      for (const auto& [ia, ib] : link.pairs) addEdge(base[id] + ia, other->second + ib, LocalAreaEdgeKind::Cross);
     }
-  for (const auto& [uid, refs] : topology.pendingEdges()) {
-    std::uint32_t a;
-    if (!nodeOf(VertexRef{VertexRef::kLive, uid}, a)) continue;
-    for (const VertexRef& r : refs) {
-      std::uint32_t b;
-      if (nodeOf(r, b)) addEdge(a, b, LocalAreaEdgeKind::Pending);
-    }
+  for (const PendingEdge& p : topology.pendingEdges()) {
+    std::uint32_t a, b;
+    if (nodeOf(VertexRef{VertexRef::kLive, p.live_uid}, a) && nodeOf(p.frozen, b)) addEdge(a, b, LocalAreaEdgeKind::Pending);
   }
 
   // Frontier vertices of the submaps that the merge shows to be known.

@@ -224,10 +224,28 @@ PoseGraph::Summary PoseGraph::optimize() {
   options.logging_type = ceres::SILENT;
   options.minimizer_progress_to_stdout = false;
 
-  // With no robust loss (or no loop edge) annealing changes nothing: one stage.
+  // With no robust loss (or no loop edge) annealing changes nothing: one stage. Warm-started after a
+  // correction, most loops already agree: annealing starts at the first scale that some loop residual still
+  // exceeds (every stage after it is run), so a new loop that fits costs one stage, a far one all of them.
   const int stages = robust ? params_.loss_annealing_stages : 1;
+  int first_stage = 0;
+  if (robust) {
+    double worst = 0.0;  // the largest whitened loop residual norm at the warm start
+    for (const Edge& edge : edges_) {
+      if (edge.kind != EdgeKind::kLoop) continue;
+      const RelativePoseResidual r(edge.T_from_to, edge.sigma_scale * params_.loop_sigma_xy_m,
+                                   edge.sigma_scale * params_.loop_sigma_yaw_rad);
+      double res[3];
+      r(&state[3 * static_cast<std::size_t>(edge.from)], &state[3 * static_cast<std::size_t>(edge.to)], res);
+      worst = std::max(worst, std::sqrt(res[0] * res[0] + res[1] * res[1] + res[2] * res[2]));
+    }
+    first_stage = stages - 1;
+    while (first_stage > 0 &&
+           worst > params_.loop_loss_scale * std::pow(params_.loss_annealing_factor, stages - 1 - first_stage))
+      --first_stage;
+  }
   out.converged = true;
-  for (int stage = 0; stage < stages; ++stage) {
+  for (int stage = first_stage; stage < stages; ++stage) {
     if (robust) {
       const double scale = params_.loop_loss_scale * std::pow(params_.loss_annealing_factor, stages - 1 - stage);
       loop_loss->Reset(makeLoss(params_.loop_loss, scale), ceres::TAKE_OWNERSHIP);

@@ -44,7 +44,7 @@ bool Topology::advance(const Pose2& T_O_B, std::uint32_t frame, int cells_per_in
     return static_cast<std::int32_t>(a >= 0 ? a / k : -((-a + k - 1) / k));
   };
   adjacency_.resize(id + 1);
-  cross_by_submap_.resize(id + 1);
+  links_of_.resize(id + 1);
   cleared_.resize(id + 1);
   if (!submaps_.empty()) {
     submaps_.back()->finish();
@@ -60,41 +60,70 @@ bool Topology::advance(const Pose2& T_O_B, std::uint32_t frame, int cells_per_in
   return true;
 }
 
+void Topology::addPending(std::uint32_t live_uid, const VertexRef& frozen) {
+  const PendingEdge e{live_uid, frozen};
+  pending_.insert(std::upper_bound(pending_.begin(), pending_.end(), e,
+                                   [](const PendingEdge& x, const PendingEdge& y) { return x.live_uid < y.live_uid; }),
+                  e);
+}
+
+std::pair<std::vector<PendingEdge>::iterator, std::vector<PendingEdge>::iterator> Topology::pendingOf(std::uint32_t uid) {
+  return std::equal_range(pending_.begin(), pending_.end(), PendingEdge{uid, {}},
+                          [](const PendingEdge& x, const PendingEdge& y) { return x.live_uid < y.live_uid; });
+}
+
+bool Topology::hasPending(std::uint32_t live_uid) const {
+  return std::binary_search(pending_.begin(), pending_.end(), PendingEdge{live_uid, {}},
+                            [](const PendingEdge& x, const PendingEdge& y) { return x.live_uid < y.live_uid; });
+}
+
 void Topology::freeze(const roadmap::RoadmapUpdate& update) {
-  for (std::uint32_t uid : update.removed_uids) pending_.erase(uid);
+  for (std::uint32_t uid : update.removed_uids) {
+    const auto range = pendingOf(uid);
+    pending_.erase(range.first, range.second);
+  }
   if (update.leaving_vertices.empty()) return;
   if (submaps_.empty()) throw Error("Topology: freeze() before the first advance()");
   Submap& current = *submaps_.back();
   const int cid = current.id();
 
+  // Leaving uid -> its frozen index, sorted by uid (the roadmap hands them out in any order).
   frozen_now_.clear();
-  for (const roadmap::RoadmapVertex& v : update.leaving_vertices)
-    frozen_now_[v.uid] = VertexRef{cid, current.addVertex(v)};
+  for (const roadmap::RoadmapVertex& v : update.leaving_vertices) frozen_now_.emplace_back(v.uid, current.addVertex(v));
+  std::sort(frozen_now_.begin(), frozen_now_.end());
+  auto frozenIndex = [&](std::uint32_t uid, std::uint32_t& index) {
+    auto it = std::lower_bound(frozen_now_.begin(), frozen_now_.end(), std::make_pair(uid, 0u));
+    if (it == frozen_now_.end() || it->first != uid) return false;
+    index = it->second;
+    return true;
+  };
   cleared_[cid].resize(current.vertexCount(), false);
 
   for (const roadmap::RoadmapEdge& e : update.leaving_edges) {
-    auto fa = frozen_now_.find(e.a), fb = frozen_now_.find(e.b);
-    if (fa != frozen_now_.end() && fb != frozen_now_.end()) {
-      current.addEdge(fa->second.index, fb->second.index);
-    } else if (fa != frozen_now_.end()) {
-      pending_[e.b].push_back(fa->second);
-    } else if (fb != frozen_now_.end()) {
-      pending_[e.a].push_back(fb->second);
+    std::uint32_t ia = 0, ib = 0;
+    const bool fa = frozenIndex(e.a, ia), fb = frozenIndex(e.b, ib);
+    if (fa && fb) {
+      current.addEdge(ia, ib);
+    } else if (fa) {
+      addPending(e.b, VertexRef{cid, ia});
+    } else if (fb) {
+      addPending(e.a, VertexRef{cid, ib});
     }
   }
   // Edges that waited for these vertices to freeze.
   for (const roadmap::RoadmapVertex& v : update.leaving_vertices) {
-    const VertexRef ref = frozen_now_.at(v.uid);
-    auto it = pending_.find(v.uid);
-    if (it == pending_.end()) continue;
-    for (const VertexRef& other : it->second) {
-      if (other.submap == cid) {
-        current.addEdge(other.index, ref.index);
+    std::uint32_t index = 0;
+    frozenIndex(v.uid, index);
+    const VertexRef ref{cid, index};
+    const auto range = pendingOf(v.uid);
+    for (auto it = range.first; it != range.second; ++it) {
+      if (it->frozen.submap == cid) {
+        current.addEdge(it->frozen.index, ref.index);
       } else {
-        addCrossEdge(other, ref);
+        addCrossEdge(it->frozen, ref);
       }
     }
-    pending_.erase(it);
+    pending_.erase(range.first, range.second);
   }
 }
 
@@ -108,11 +137,22 @@ void Topology::addSubmapEdge(int a, int b, SubmapEdgeKind kind) {
   adjacency_[b].push_back(a);
 }
 
-void Topology::addCrossEdge(const VertexRef& a, const VertexRef& b) {
-  const auto index = static_cast<std::uint32_t>(cross_edges_.size());
-  cross_edges_.push_back({a, b});
-  cross_by_submap_[a.submap].push_back(index);
-  cross_by_submap_[b.submap].push_back(index);
+void Topology::addCrossEdge(const VertexRef& a_in, const VertexRef& b_in) {
+  const bool swap = a_in.submap > b_in.submap;
+  const VertexRef& a = swap ? b_in : a_in;
+  const VertexRef& b = swap ? a_in : b_in;
+  SubmapLink* link = nullptr;
+  for (std::uint32_t l : links_of_[a.submap])
+    if (links_[l].b == b.submap) link = &links_[l];
+  if (link == nullptr) {
+    const auto index = static_cast<std::uint32_t>(links_.size());
+    links_.push_back({a.submap, b.submap, {}});
+    links_of_[a.submap].push_back(index);
+    links_of_[b.submap].push_back(index);
+    link = &links_.back();
+  }
+  // Submaps hold at most Submap::kMaxVertices vertices, so 16-bit indices suffice.
+  link->pairs.emplace_back(static_cast<std::uint16_t>(a.index), static_cast<std::uint16_t>(b.index));
   // The two submaps are joined in the roadmap, so they are neighbours in the topology too.
   addSubmapEdge(a.submap, b.submap, std::abs(a.submap - b.submap) == 1 ? SubmapEdgeKind::Sequential : SubmapEdgeKind::Adjacent);
 }
@@ -123,9 +163,15 @@ std::shared_ptr<const Submap> Topology::submap(int id) const {
   return submaps_[id];
 }
 
-const std::vector<std::uint32_t>& Topology::crossEdgesOf(int id) const {
+const std::vector<std::uint32_t>& Topology::linksOf(int id) const {
   submap(id);
-  return cross_by_submap_[id];
+  return links_of_[id];
+}
+
+std::size_t Topology::crossEdgeCount() const {
+  std::size_t n = 0;
+  for (const SubmapLink& l : links_) n += l.pairs.size();
+  return n;
 }
 
 std::vector<int> Topology::neighbours(int id) const {
@@ -183,7 +229,7 @@ void Topology::addLoop(const LoopRecord& record, const Pose2& T_from_current, co
       throw Error("Topology: a loop connection joins a frozen vertex and a live one");
     const VertexRef& live = e.a.isLive() ? e.a : e.b;
     const VertexRef& frozen = e.a.isLive() ? e.b : e.a;
-    pending_[live.index].push_back(frozen);
+    addPending(live.index, frozen);
   }
 }
 
@@ -208,16 +254,23 @@ std::size_t Topology::frontierCount() const {
   return n;
 }
 
+std::size_t Topology::submapBytes() const {
+  std::size_t bytes = submaps_.capacity() * sizeof(std::shared_ptr<Submap>) + links_.capacity() * sizeof(SubmapLink);
+  for (const auto& s : submaps_) bytes += s->memoryBytes();
+  for (const SubmapLink& l : links_) bytes += l.pairs.capacity() * sizeof(l.pairs[0]);
+  return bytes;
+}
+
 std::size_t Topology::memoryBytes() const {
-  std::size_t bytes = sizeof(*this) + graph_.memoryBytes() + edges_.capacity() * sizeof(SubmapEdge) +
-                      cross_edges_.capacity() * sizeof(CrossEdge) + loops_.capacity() * sizeof(LoopRecord) +
+  std::size_t bytes = sizeof(*this) - sizeof(graph_) + graph_.memoryBytes() + edges_.capacity() * sizeof(SubmapEdge) +
+                      links_.capacity() * sizeof(SubmapLink) + loops_.capacity() * sizeof(LoopRecord) +
                       submaps_.capacity() * sizeof(std::shared_ptr<Submap>);
   for (const auto& s : submaps_) bytes += s->memoryBytes();
   for (const auto& a : adjacency_) bytes += sizeof(a) + a.capacity() * sizeof(int);
-  for (const auto& c : cross_by_submap_) bytes += sizeof(c) + c.capacity() * sizeof(std::uint32_t);
+  for (const auto& l : links_of_) bytes += sizeof(l) + l.capacity() * sizeof(std::uint32_t);
+  for (const SubmapLink& l : links_) bytes += l.pairs.capacity() * sizeof(l.pairs[0]);
   for (const auto& c : cleared_) bytes += sizeof(c) + c.capacity() / 8;
-  for (const auto& [uid, refs] : pending_) bytes += 2 * sizeof(void*) + sizeof(uid) + sizeof(refs) + refs.capacity() * sizeof(VertexRef);
-  bytes += pending_.bucket_count() * sizeof(void*);
+  bytes += pending_.capacity() * sizeof(PendingEdge) + frozen_now_.capacity() * sizeof(frozen_now_[0]);
   for (const LoopRecord& l : loops_) bytes += l.reason.capacity();
   return bytes;
 }

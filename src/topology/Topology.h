@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "hitmap/common/Pose2.h"
@@ -34,9 +35,22 @@ struct SubmapEdge {
   SubmapEdgeKind kind = SubmapEdgeKind::Sequential;
 };
 
-// A roadmap edge between vertices of two different submaps (the paper's incremental edges, Fig. 3).
+// An edge from a frozen vertex to a live one, kept until the live one freezes too (or vanishes).
+struct PendingEdge {
+  std::uint32_t live_uid = 0;
+  VertexRef frozen;
+};
+
+// A roadmap edge between two vertices, for loop connections (one end frozen, one live).
 struct CrossEdge {
   VertexRef a, b;
+};
+
+// The roadmap edges between two frozen submaps a < b (the paper's incremental edges, Fig. 3): pairs of
+// (vertex index in a, vertex index in b), 4 bytes an edge.
+struct SubmapLink {
+  int a = 0, b = 0;
+  std::vector<std::pair<std::uint16_t, std::uint16_t>> pairs;
 };
 
 // What became of one loop candidate.
@@ -90,11 +104,13 @@ class Topology {
   std::vector<int> neighbours(int id) const;
   // Submaps within hops topology edges of id, id first, then by hop count and id.
   std::vector<int> within(int id, int hops) const;
-  const std::vector<CrossEdge>& crossEdges() const { return cross_edges_; }
-  // Indices into crossEdges() of the edges with an end in submap id.
-  const std::vector<std::uint32_t>& crossEdgesOf(int id) const;
-  // Edges from frozen vertices to live ones, by live uid.
-  const std::unordered_map<std::uint32_t, std::vector<VertexRef>>& pendingEdges() const { return pending_; }
+  const std::vector<SubmapLink>& links() const { return links_; }
+  // Indices into links() of the links of submap id.
+  const std::vector<std::uint32_t>& linksOf(int id) const;
+  std::size_t crossEdgeCount() const;  // roadmap edges between frozen submaps, over all links
+  // Edges from frozen vertices to live ones, sorted by live uid.
+  const std::vector<PendingEdge>& pendingEdges() const { return pending_; }
+  bool hasPending(std::uint32_t live_uid) const;
 
   // T_O_Mi as the local map sees it now (see the class comment), and the pose graph's estimate T_G_Mi.
   Pose2 anchorInOdometry(int id) const;
@@ -116,28 +132,32 @@ class Topology {
   void clearFrontier(int submap, std::uint32_t index);
   std::size_t frontierCount() const;  // frozen frontier vertices not cleared
 
-  // Bytes of the stored layer (submaps, cross and pending edges, loops, pose graph).
+  // Bytes of the stored layer (submaps, cross and pending edges, loops, pose graph, scratch).
   std::size_t memoryBytes() const;
+  // Bytes of the stored roadmap alone: the submaps and the links between them.
+  std::size_t submapBytes() const;
 
  private:
   void addSubmapEdge(int a, int b, SubmapEdgeKind kind);
   void addCrossEdge(const VertexRef& a, const VertexRef& b);
+  void addPending(std::uint32_t live_uid, const VertexRef& frozen);
+  std::pair<std::vector<PendingEdge>::iterator, std::vector<PendingEdge>::iterator> pendingOf(std::uint32_t uid);
 
   Params params_;
   std::vector<std::shared_ptr<Submap>> submaps_;
   std::vector<SubmapEdge> edges_;
   std::vector<std::vector<int>> adjacency_;  // per submap, its neighbours
-  std::vector<CrossEdge> cross_edges_;
-  std::vector<std::vector<std::uint32_t>> cross_by_submap_;
-  std::unordered_map<std::uint32_t, std::vector<VertexRef>> pending_;
+  std::vector<SubmapLink> links_;
+  std::vector<std::vector<std::uint32_t>> links_of_;  // per submap
+  std::vector<PendingEdge> pending_;  // sorted by live_uid
   std::vector<LoopRecord> loops_;
   std::vector<std::vector<bool>> cleared_;  // per submap, per vertex: frontier cleared
   PoseGraph graph_;
   Pose2 last_pose_;
   bool has_pose_ = false;
   double travelled_m_ = 0.0;  // since the current submap started
-  // Scratch of freeze(): leaving uid -> its new frozen reference.
-  std::unordered_map<std::uint32_t, VertexRef> frozen_now_;
+  // Scratch of freeze(): (leaving uid, its index in the current submap), sorted by uid.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> frozen_now_;
 };
 
 }  // namespace hitmap::topology

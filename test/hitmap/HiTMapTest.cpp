@@ -12,6 +12,7 @@
 #include "support/GroundTruthPath.h"
 #include "hitmap/common/Options.h"
 #include "hitmap/common/Rng.h"
+#include "hitmap/map/GlobalElevationMap.h"
 #include "hitmap/sim/DepthCamera.h"
 #include "hitmap/sim/Lidar.h"
 #include "hitmap/sim/OdometryDrift.h"
@@ -174,7 +175,7 @@ TEST(HiTMap, NoRoadmapEdgeLiveOrFrozenCrossesAGroundTruthObstacle) {
     for (std::size_t s = 0; s < t.submapCount(); ++s) frozen += t.submap(static_cast<int>(s))->vertexCount();
     EXPECT_GT(frozen, 100u);
     EXPECT_GT(d.map->roadmap().vertexCount(), 20u);
-    cross_kinds = t.crossEdges().size();
+    cross_kinds = t.crossEdgeCount();
     EXPECT_GT(cross_kinds, 0u) << "consecutive submaps are joined by roadmap edges";
     const std::size_t checked = expectNoEdgeCrossesAnObstacle(d);
     EXPECT_GT(checked, frozen);
@@ -349,4 +350,47 @@ TEST(HiTMap, ACorrectionMovesEachSubmapRigidlyWithItsAnchorAndLeavesTheLiveRoadm
     prev = snapshot();
   });
   EXPECT_GT(checked, 0) << "the route should close a loop";
+}
+
+// Stored bytes per square metre explored (the area the GEM-like global map of the same frames knows), for the
+// two configurations, and against that global map.
+TEST(HiTMap, StoredSubmapsCostLittlePerSquareMetreExploredAndFarLessThanTheGlobalElevationMap) {
+  struct Case {
+    const char* name;
+    HiTMap::Params params;
+    bool lidar;
+    double max_bytes_per_m2;
+  };
+  for (const Case& c : {Case{"sim", simParams(), false, 100.0}, Case{"real", realParams(), true, 20.0}}) {
+    SCOPED_TRACE(std::string(c.name) + ", seed 1");
+    Drive d("scene:campus", c.params);
+    const auto poses = routePoses(d.world, {{2.0, 2.3}, {20.6, 2.3}, {20.6, 22.6}, {2.0, 22.6}, {2.0, 2.3}}, 0.13);
+    hitmap::map::GlobalElevationMap gem(hitmap::map::GlobalElevationMap::Params::fromLocal(c.params.mapper.elevation));
+    DriveOptions o;
+    o.lidar = c.lidar;
+    // The global map sees what the local one saw: the same frames, re-captured with the same seed.
+    Rng rng(o.seed);
+    hitmap::sim::DepthCamera camera(*d.caster, hitmap::sim::DepthCamera::Params{});
+    hitmap::sim::Lidar lidar(*d.caster, hitmap::sim::Lidar::Params{});
+    hitmap::sim::SensorFrame frame;
+    d.run(poses, o, [&](std::size_t i) {
+      if (d.map->lastFrame().new_submap) gem.beginSubmap(d.map->lastFrame().submap_id, poses[i]);
+      if (c.lidar)
+        lidar.capture(poses[i], rng, frame);
+      else
+        camera.capture(poses[i], rng, frame);
+      gem.integrate(frame.cloud, frame.T_W_S, d.world.groundHeight(poses[i].x, poses[i].y));
+    });
+    const double res = c.params.mapper.elevation.resolution_m;
+    const double explored_m2 = static_cast<double>(gem.knownCellCount()) * res * res;
+    const double submaps = static_cast<double>(d.map->topology().submapBytes());
+    const double stored = static_cast<double>(d.map->memory().topology);
+    std::cout << c.name << ": explored " << explored_m2 << " m2, stored submaps " << submaps << " B ("
+              << submaps / explored_m2 << " B/m2), whole topology layer " << stored << " B (" << stored / explored_m2
+              << " B/m2), GlobalElevationMap " << gem.memoryBytes() << " B (" << gem.memoryBytes() / stored
+              << "x the topology layer), active " << d.map->memory().active() << " B\n";
+    EXPECT_GT(explored_m2, 200.0);
+    EXPECT_LE(submaps / explored_m2, c.max_bytes_per_m2);
+    EXPECT_GE(static_cast<double>(gem.memoryBytes()), 10.0 * stored);
+  }
 }

@@ -56,36 +56,41 @@ std::set<std::pair<std::uint32_t, std::uint32_t>> edgeSet(const Submap& s) {
 
 }  // namespace
 
-TEST(Submap, StoresVerticesInTenBytesAndDecodesPositionsAndEdgesExactly) {
-  static_assert(sizeof(Submap::Vertex) == 10, "compact vertex");
+TEST(Submap, StoresVerticesInEightBytesAndDecodesPositionsAndEdgesExactly) {
+  static_assert(sizeof(Submap::Vertex) == 8, "compact vertex");
   const Pose2 anchor(1.3, -0.4, 0.7);
   Submap s(4, anchor, kK, kRes, BinKey{1, -1}, 5);
-  // Lattice-point vertices in bins (0,0), (1,0), (1,1); a snapped one in bin (0,1); a second lattice-point
-  // vertex in bin (1,0) (a revisit within the submap).
-  const std::vector<RoadmapVertex> in = {vertex(1, 0, 0, true), vertex(2, 3, 0), vertex(3, 3, 3), vertex(4, 1, 2),
-                                         vertex(5, 3, 0)};
-  for (const auto& v : in) s.addVertex(v);
+  // Lattice-point vertices in bins (0,0), (1,0), (1,1) and a snapped one in bin (0,1).
+  const std::vector<RoadmapVertex> in = {vertex(1, 0, 0, true), vertex(2, 3, 0), vertex(3, 3, 3), vertex(4, 1, 2)};
+  for (std::uint32_t i = 0; i < in.size(); ++i) EXPECT_EQ(s.addVertex(in[i]), i);
+  // The window came back over cell (3, 0) while the submap is current: the same vertex, now a frontier.
+  RoadmapVertex again = vertex(5, 3, 0, true);
+  again.last_seen_frame = 9;
+  EXPECT_EQ(s.addVertex(again), 1u);
+  EXPECT_EQ(s.vertexCount(), 4u);
   s.addEdge(0, 1);  // lattice bits
   s.addEdge(1, 2);
   s.addEdge(0, 2);
   s.addEdge(0, 3);  // snapped end: explicit
-  s.addEdge(4, 2);  // a non-primary end: explicit
-  s.addEdge(0, 1);  // again: no second edge
-  EXPECT_EQ(s.edgeCount(), 5u);
-  EXPECT_EQ(edgeSet(s), (std::set<std::pair<std::uint32_t, std::uint32_t>>{{0, 1}, {1, 2}, {0, 2}, {0, 3}, {2, 4}}));
+  s.addEdge(0, 1);  // again: stored once, as bits ...
+  s.addEdge(3, 0);  // ... and explicitly
+  EXPECT_EQ(s.edgeCount(), 4u);
+  EXPECT_EQ(edgeSet(s), (std::set<std::pair<std::uint32_t, std::uint32_t>>{{0, 1}, {1, 2}, {0, 2}, {0, 3}}));
   for (std::uint32_t i = 0; i < in.size(); ++i) {
     EXPECT_EQ(s.cellAtFreezing(i), in[i].cell);
     EXPECT_LT((s.positionAtFreezing(i) - in[i].position_O).norm(), 1e-12);
     EXPECT_LT((anchor * s.positionInAnchor(i) - in[i].position_O).norm(), 1e-12);
-    EXPECT_EQ(s.lastSeenFrame(i), 7u);
   }
+  EXPECT_EQ(s.lastSeenFrame(0), 7u);
+  EXPECT_EQ(s.lastSeenFrame(1), 9u);
+  EXPECT_TRUE(s.isFrontier(1));
   EXPECT_TRUE(s.isFrontier(0));
-  EXPECT_FALSE(s.isFrontier(1));
+  EXPECT_FALSE(s.isFrontier(2));
   s.finish();
-  EXPECT_EQ(edgeSet(s).size(), 5u);  // decoding needs no building index
-  EXPECT_LT(s.memoryBytes(), sizeof(Submap) + 5 * 10 + 2 * 8 + 64);
+  EXPECT_EQ(edgeSet(s).size(), 4u);  // decoding needs no building index
+  EXPECT_EQ(s.memoryBytes(), sizeof(Submap) + 4 * 8);  // every edge fits in the lattice bits
   EXPECT_THROW(s.addEdge(0, 9), hitmap::Error);
-  EXPECT_THROW(s.addVertex(vertex(9, 3 * 40000, 0)), hitmap::Error);  // beyond the int16 bin offset
+  EXPECT_THROW(s.addVertex(vertex(9, 3 * 3000, 0)), hitmap::Error);  // beyond the 12-bit bin offset
 }
 
 TEST(Topology, StartsASubmapEveryIntervalOfTravelAndJoinsConsecutiveOnes) {
@@ -120,18 +125,21 @@ TEST(Topology, FreezeKeepsEdgesInsideTheSubmapPendingToLiveVerticesAndCrossingWh
   RoadmapUpdate b;
   b.removed_uids = {4};
   t.freeze(b);
-  EXPECT_EQ(t.pendingEdges().count(4), 0u);
+  EXPECT_FALSE(t.hasPending(4));
+  EXPECT_TRUE(t.hasPending(3));
   t.advance(Pose2(6.0, 0.0, 0.0), 2, kK, kRes);
   RoadmapUpdate c;
   c.leaving_vertices = {vertex(3, 6, 0)};
   t.freeze(c);
   EXPECT_TRUE(t.pendingEdges().empty());
-  ASSERT_EQ(t.crossEdges().size(), 1u);
-  const auto& e = t.crossEdges().front();
-  EXPECT_EQ(e.a, (VertexRef{0, 1}));
-  EXPECT_EQ(e.b, (VertexRef{1, 0}));
-  EXPECT_EQ(t.crossEdgesOf(0), (std::vector<std::uint32_t>{0}));
-  EXPECT_EQ(t.crossEdgesOf(1), (std::vector<std::uint32_t>{0}));
+  ASSERT_EQ(t.links().size(), 1u);
+  EXPECT_EQ(t.crossEdgeCount(), 1u);
+  const auto& link = t.links().front();
+  EXPECT_EQ(link.a, 0);
+  EXPECT_EQ(link.b, 1);
+  EXPECT_EQ(link.pairs, (std::vector<std::pair<std::uint16_t, std::uint16_t>>{{1, 0}}));
+  EXPECT_EQ(t.linksOf(0), (std::vector<std::uint32_t>{0}));
+  EXPECT_EQ(t.linksOf(1), (std::vector<std::uint32_t>{0}));
   EXPECT_EQ(t.neighbours(0), (std::vector<int>{1}));
 }
 
