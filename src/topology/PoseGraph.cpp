@@ -39,24 +39,40 @@ struct PoseManifoldOps {
   }
 };
 
-// Measured T_a_b against the estimate T_O_a^-1 * T_O_b, in frame a, whitened.
-struct RelativePoseResidual {
-  RelativePoseResidual(const Pose2& T_a_b, double sigma_xy, double sigma_yaw)
-      : x(T_a_b.x), y(T_a_b.y), yaw(T_a_b.yaw), inv_sigma_xy(1.0 / sigma_xy), inv_sigma_yaw(1.0 / sigma_yaw) {}
+// Measured T_a_b against the estimate T_O_a^-1 * T_O_b, in frame a, whitened (Ceres' slam/pose_graph_2d
+// residual), with its Jacobians written out: it is evaluated for every edge at every iteration.
+class RelativePoseCost : public ceres::SizedCostFunction<3, 3, 3> {
+ public:
+  RelativePoseCost(const Pose2& T_a_b, double sigma_xy, double sigma_yaw)
+      : x_(T_a_b.x), y_(T_a_b.y), yaw_(T_a_b.yaw), inv_xy_(1.0 / sigma_xy), inv_yaw_(1.0 / sigma_yaw) {}
 
-  template <typename T>
-  bool operator()(const T* const a, const T* const b, T* r) const {
-    using std::cos;
-    using std::sin;
-    const T c = cos(a[2]), s = sin(a[2]);
-    const T dx = b[0] - a[0], dy = b[1] - a[1];
-    r[0] = (c * dx + s * dy - T(x)) * T(inv_sigma_xy);
-    r[1] = (-s * dx + c * dy - T(y)) * T(inv_sigma_xy);
-    r[2] = wrapAngleT(b[2] - a[2] - T(yaw)) * T(inv_sigma_yaw);
+  bool Evaluate(double const* const* p, double* r, double** J) const override {
+    const double* a = p[0];
+    const double* b = p[1];
+    const double c = std::cos(a[2]), s = std::sin(a[2]);
+    const double dx = b[0] - a[0], dy = b[1] - a[1];
+    const double lx = c * dx + s * dy, ly = -s * dx + c * dy;  // b in a's frame
+    r[0] = (lx - x_) * inv_xy_;
+    r[1] = (ly - y_) * inv_xy_;
+    r[2] = wrapAngleT(b[2] - a[2] - yaw_) * inv_yaw_;
+    if (J == nullptr) return true;
+    if (J[0] != nullptr) {  // d r / d a, row-major 3 x 3
+      double* j = J[0];
+      j[0] = -c * inv_xy_, j[1] = -s * inv_xy_, j[2] = ly * inv_xy_;
+      j[3] = s * inv_xy_, j[4] = -c * inv_xy_, j[5] = -lx * inv_xy_;
+      j[6] = 0.0, j[7] = 0.0, j[8] = -inv_yaw_;
+    }
+    if (J[1] != nullptr) {  // d r / d b
+      double* j = J[1];
+      j[0] = c * inv_xy_, j[1] = s * inv_xy_, j[2] = 0.0;
+      j[3] = -s * inv_xy_, j[4] = c * inv_xy_, j[5] = 0.0;
+      j[6] = 0.0, j[7] = 0.0, j[8] = inv_yaw_;
+    }
     return true;
   }
 
-  double x, y, yaw, inv_sigma_xy, inv_sigma_yaw;
+ private:
+  double x_, y_, yaw_, inv_xy_, inv_yaw_;
 };
 
 // wrapAngle() for angles outside [-pi, pi) only: a yaw already in range is kept bit for bit.
@@ -202,8 +218,7 @@ PoseGraph::Summary PoseGraph::optimize() {
     const bool loop = edge.kind == EdgeKind::kLoop;
     const double sigma_xy = edge.sigma_scale * (loop ? params_.loop_sigma_xy_m : params_.odometry_sigma_xy_m);
     const double sigma_yaw = edge.sigma_scale * (loop ? params_.loop_sigma_yaw_rad : params_.odometry_sigma_yaw_rad);
-    auto* cost = new ceres::AutoDiffCostFunction<RelativePoseResidual, 3, 3, 3>(
-        new RelativePoseResidual(edge.T_from_to, sigma_xy, sigma_yaw));
+    auto* cost = new RelativePoseCost(edge.T_from_to, sigma_xy, sigma_yaw);
     double* a = &state[3 * static_cast<std::size_t>(edge.from)];
     double* b = &state[3 * static_cast<std::size_t>(edge.to)];
     problem.AddResidualBlock(cost, loop ? loop_loss : nullptr, a, b);
@@ -225,23 +240,30 @@ PoseGraph::Summary PoseGraph::optimize() {
   options.minimizer_progress_to_stdout = false;
 
   // With no robust loss (or no loop edge) annealing changes nothing: one stage. Warm-started after a
-  // correction, most loops already agree: annealing starts at the first scale that some loop residual still
-  // exceeds (every stage after it is run), so a new loop that fits costs one stage, a far one all of them.
+  // correction, the old loops were judged then: annealing starts at the first scale that some new loop's
+  // residual still exceeds (every stage after it is run), so a new loop that fits costs one stage, a far one
+  // all of them.
   const int stages = robust ? params_.loss_annealing_stages : 1;
   int first_stage = 0;
   if (robust) {
-    double worst = 0.0;  // the largest whitened loop residual norm at the warm start
-    for (const Edge& edge : edges_) {
+    // The largest whitened residual norm, at the warm start, of the loops added since the last optimize():
+    // the older ones went through annealing then.
+    double worst = 0.0;
+    for (std::size_t e = annealed_edges_; e < edges_.size(); ++e) {
+      const Edge& edge = edges_[e];
       if (edge.kind != EdgeKind::kLoop) continue;
-      const RelativePoseResidual r(edge.T_from_to, edge.sigma_scale * params_.loop_sigma_xy_m,
-                                   edge.sigma_scale * params_.loop_sigma_yaw_rad);
+      const RelativePoseCost cost(edge.T_from_to, edge.sigma_scale * params_.loop_sigma_xy_m,
+                                  edge.sigma_scale * params_.loop_sigma_yaw_rad);
+      const double* blocks[2] = {&state[3 * static_cast<std::size_t>(edge.from)],
+                                 &state[3 * static_cast<std::size_t>(edge.to)]};
       double res[3];
-      r(&state[3 * static_cast<std::size_t>(edge.from)], &state[3 * static_cast<std::size_t>(edge.to)], res);
+      cost.Evaluate(blocks, res, nullptr);
       worst = std::max(worst, std::sqrt(res[0] * res[0] + res[1] * res[1] + res[2] * res[2]));
     }
     first_stage = stages - 1;
+    // A stage at scale c pulls residuals up to a few c (Cauchy's weight is still 1/10 at 3 c).
     while (first_stage > 0 &&
-           worst > params_.loop_loss_scale * std::pow(params_.loss_annealing_factor, stages - 1 - first_stage))
+           worst > 3.0 * params_.loop_loss_scale * std::pow(params_.loss_annealing_factor, stages - 1 - first_stage))
       --first_stage;
   }
   out.converged = true;
@@ -268,6 +290,7 @@ PoseGraph::Summary PoseGraph::optimize() {
       out.solve_time_ms = timer.elapsedMs();
       return out;
     }
+  annealed_edges_ = edges_.size();
   // Anchor 0 is held fixed and not written back at all.
   for (std::size_t i = 1; i < anchors_.size(); ++i)
     anchors_[i] = Pose2(state[3 * i], state[3 * i + 1], normalizedYaw(state[3 * i + 2]));
