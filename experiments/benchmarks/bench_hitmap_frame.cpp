@@ -13,6 +13,7 @@
 #include <memory>
 #include <vector>
 
+#include "BenchRoutes.h"
 #include "hitmap/common/Rng.h"
 #include "hitmap/common/Timer.h"
 #include "hitmap/hitmap/HiTMap.h"
@@ -32,27 +33,12 @@ struct Route {
   std::vector<double> base_z;
 };
 
-// Street centre lines of scene:campus (seed 0) round its south-west block: straight and obstacle-free.
-std::vector<Pose2> streetPoses(double step_m, std::size_t max_frames) {
-  const std::vector<Vec2> corners = {{2.0, 2.3}, {20.6, 2.3}, {20.6, 22.6}, {2.0, 22.6}, {2.0, 2.3}};
-  std::vector<Pose2> out;
-  for (std::size_t c = 0; c + 1 < corners.size(); ++c) {
-    const Vec2 d = corners[c + 1] - corners[c];
-    const double yaw = std::atan2(d.y(), d.x());
-    for (double s = 0.0; s < d.norm() && out.size() < max_frames; s += step_m) {
-      const Vec2 p = corners[c] + d * (s / d.norm());
-      out.emplace_back(p.x(), p.y(), yaw);
-    }
-  }
-  return out;
-}
-
 const Route& route(bool real) {
   static const auto record = [](bool lidar) {
     static const hitmap::world::World world = hitmap::world::loadWorld("scene:campus");
     static const hitmap::world::HeightFieldRayCaster caster(world);
     Route r;
-    r.poses = streetPoses(0.13, lidar ? 300 : 600);
+    r.poses = hitmap::bench::posesAlongLegs(hitmap::bench::campusBlockLoop(), 0.13, lidar ? 300 : 600);
     hitmap::Rng rng(1);
     const hitmap::sim::DepthCamera camera(caster, hitmap::sim::DepthCamera::Params());
     const hitmap::sim::Lidar sensor(caster, hitmap::sim::Lidar::Params());
