@@ -65,8 +65,7 @@ LocalElevationMap::LocalElevationMap(const Params& params) : params_(params) {
   grid_.size = n_;
   grid_.resolution_m = p.resolution_m;
   cells_.assign(static_cast<std::size_t>(n_) * n_, HeightCell{});
-  frame_lo_.assign(cells_.size(), std::numeric_limits<float>::quiet_NaN());
-  frame_hi_.assign(cells_.size(), std::numeric_limits<float>::quiet_NaN());
+  frame_span_.assign(cells_.size(), FrameSpan{});
   touched_.reserve(cells_.size());
   cells_.shrink_to_fit();
 
@@ -125,8 +124,9 @@ IntegrationStats LocalElevationMap::integrate(const pcl::PointCloud<pcl::PointXY
       [&](std::size_t key, const Vec3& p_O, const Vec3& p_S) {
         const float v = pointVariance(static_cast<float>(p_S.squaredNorm()), fusion_);
         const float z = static_cast<float>(p_O.z());
-        float& lo = frame_lo_[key];
-        float& hi = frame_hi_[key];
+        FrameSpan& f = frame_span_[key];
+        float& lo = f.lo;
+        float& hi = f.hi;
         if (!(lo == lo)) {  // NaN: first point of the frame in this cell
           lo = hi = z;
           touched_.push_back(static_cast<std::uint32_t>(key));
@@ -145,12 +145,13 @@ IntegrationStats LocalElevationMap::integrate(const pcl::PointCloud<pcl::PointXY
   const float span = static_cast<float>(params_.vertical_span_m);
   for (std::uint32_t key : touched_) {
     HeightCell& c = cells_[key];
-    if (frame_hi_[key] - frame_lo_[key] > span && c.count > 0 && frame_hi_[key] > c.height) {
-      c.height = frame_hi_[key];
+    FrameSpan& f = frame_span_[key];
+    if (f.hi - f.lo > span && c.count > 0 && f.hi > c.height) {
+      c.height = f.hi;
       c.count = 1;
       ++stats.raised_cells;
     }
-    frame_lo_[key] = frame_hi_[key] = std::numeric_limits<float>::quiet_NaN();
+    f = FrameSpan{};
   }
   touched_.clear();
   stats.non_finite = dropped.non_finite;
@@ -212,7 +213,7 @@ void LocalElevationMap::unroll(std::vector<float>& height, std::vector<float>& v
 
 std::size_t LocalElevationMap::memoryBytes() const {
   return sizeof(*this) + cells_.capacity() * sizeof(HeightCell) +
-         (frame_lo_.capacity() + frame_hi_.capacity()) * sizeof(float) + touched_.capacity() * sizeof(std::uint32_t);
+         frame_span_.capacity() * sizeof(FrameSpan) + touched_.capacity() * sizeof(std::uint32_t);
 }
 
 }  // namespace hitmap::map

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "hitmap/common/Types.h"
@@ -148,7 +149,10 @@ class LocalElevationMap {
   std::vector<HeightCell> cells_;  // storage order: slot (sx, sy) at sy * n_ + sx
   // Scratch of integrate(): per slot the lowest and highest point of the frame (NaN: untouched), and the
   // slots touched.
-  std::vector<float> frame_lo_, frame_hi_;
+  struct FrameSpan {  // interleaved: one cache line holds both
+    float lo = std::numeric_limits<float>::quiet_NaN(), hi = std::numeric_limits<float>::quiet_NaN();
+  };
+  std::vector<FrameSpan> frame_span_;
   std::vector<std::uint32_t> touched_;
 };
 
