@@ -57,6 +57,8 @@ hitmap_add_module(hitmap DIR src/hitmap DEPS common io map frontier roadmap topo
 # OMPL's face (DESIGN 5.6): state spaces, validity checkers, motion validators, PlannerData export.
 hitmap_add_module(state_spaces DIR state_spaces DEPS common io map frontier roadmap topology hitmap
                   LIBS hitmap_ext_ompl fcl)
+# Exploration planners and the shared local controller (DESIGN 5.7).
+hitmap_add_module(planners DIR planners DEPS common io map frontier roadmap topology hitmap state_spaces)
 
 # --- Executables, tests, benchmarks ---------------------------------------------------------------------
 add_subdirectory(experiments)

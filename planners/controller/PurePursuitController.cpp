@@ -1,0 +1,134 @@
+#include "hitmap/planners/controller/PurePursuitController.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include "hitmap/common/Error.h"
+
+namespace hitmap::planners {
+
+namespace {
+
+void requirePositive(double v, const char* key) {
+  if (!(v > 0.0) || !std::isfinite(v)) {
+    std::ostringstream s;
+    s << "PurePursuitController: " << key << " must be finite and > 0, got " << v;
+    throw Error(s.str());
+  }
+}
+
+}  // namespace
+
+Pose2 driveArc(const Pose2& from, double v, double w, double t) {
+  if (std::abs(w) < 1e-9) return Pose2(from.x + v * t * std::cos(from.yaw), from.y + v * t * std::sin(from.yaw), from.yaw);
+  const double yaw = from.yaw + w * t;
+  return Pose2(from.x + v / w * (std::sin(yaw) - std::sin(from.yaw)), from.y - v / w * (std::cos(yaw) - std::cos(from.yaw)),
+               wrapAngle(yaw));
+}
+
+PurePursuitController::PurePursuitController(const Params& p) : params_(p) {
+  requirePositive(p.max_linear_mps, "max_linear_mps");
+  requirePositive(p.max_angular_rps, "max_angular_rps");
+  requirePositive(p.lookahead_m, "lookahead_m");
+  requirePositive(p.goal_tolerance_m, "goal_tolerance_m");
+  requirePositive(p.rotate_in_place_rad, "rotate_in_place_rad");
+  requirePositive(p.turn_gain, "turn_gain");
+  requirePositive(p.slow_down_s, "slow_down_s");
+  requirePositive(p.horizon_s, "horizon_s");
+  requirePositive(p.check_step_m, "check_step_m");
+  if (!(p.start_free_radius_m >= 0.0) || !std::isfinite(p.start_free_radius_m))
+    throw Error("PurePursuitController: start_free_radius_m must be finite and >= 0");
+}
+
+bool PurePursuitController::arcIsFree(const Pose2& T_O_B, double v, double w, double duration_s,
+                                      const map::OccupancyGrid& map) const {
+  const double length = std::abs(v) * duration_s;
+  const int steps = std::max(1, static_cast<int>(std::ceil(length / params_.check_step_m)));
+  // A robot that stopped inside the inflated margin may move out of it: its first start_free_radius_m are not
+  // checked then. A robot on free space gets every point checked.
+  const bool escaping = !map.isFree(T_O_B.translation(), params_.optimistic);
+  for (int i = 1; i <= steps; ++i) {
+    const Pose2 p = driveArc(T_O_B, v, w, duration_s * i / steps);
+    if (escaping && (p.translation() - T_O_B.translation()).norm() <= params_.start_free_radius_m) continue;
+    if (!map.isFree(p.translation(), params_.optimistic)) return false;
+  }
+  return true;
+}
+
+PurePursuitController::Command PurePursuitController::compute(const Pose2& T_O_B, const std::vector<Vec2>& path,
+                                                              const map::OccupancyGrid& map) const {
+  Command c;
+  if (path.empty()) return c;  // NoPath
+  const Vec2 robot = T_O_B.translation();
+  const double to_goal = (path.back() - robot).norm();
+  if (to_goal <= params_.goal_tolerance_m) {
+    c.status = Status::Reached;
+    return c;
+  }
+
+  // The point of the path nearest to the robot (segment by segment), then the lookahead point from there on.
+  std::size_t seg = 0;
+  double seg_t = 0.0, best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const Vec2 d = path[i + 1] - path[i];
+    const double len2 = d.squaredNorm();
+    const double t = len2 > 0.0 ? std::clamp((robot - path[i]).dot(d) / len2, 0.0, 1.0) : 0.0;
+    const double dist = (path[i] + t * d - robot).norm();
+    if (dist < best) {
+      best = dist;
+      seg = i;
+      seg_t = t;
+    }
+  }
+  Vec2 target = path.back();
+  for (std::size_t i = seg; i + 1 < path.size(); ++i) {
+    const Vec2 a = i == seg ? Vec2(path[i] + seg_t * (path[i + 1] - path[i])) : path[i];
+    const Vec2 b = path[i + 1];
+    if ((b - robot).norm() < params_.lookahead_m) continue;
+    // The point of a-b at lookahead distance from the robot (b is beyond it; a may be too).
+    if ((a - robot).norm() >= params_.lookahead_m) {
+      target = a;
+      break;
+    }
+    const Vec2 d = b - a;
+    const Vec2 f = a - robot;
+    const double qa = d.squaredNorm(), qb = 2.0 * f.dot(d), qc = f.squaredNorm() - params_.lookahead_m * params_.lookahead_m;
+    const double t = (-qb + std::sqrt(std::max(0.0, qb * qb - 4.0 * qa * qc))) / (2.0 * qa);
+    target = a + std::clamp(t, 0.0, 1.0) * d;
+    break;
+  }
+
+  const Vec2 p_B = T_O_B.inverse() * target;
+  const double alpha = std::atan2(p_B.y(), p_B.x());
+  const double w_max = params_.max_angular_rps;
+  auto turnOnTheSpot = [&](Status status) {
+    c.v_mps = 0.0;
+    c.w_rps = std::clamp(params_.turn_gain * alpha, -w_max, w_max);
+    c.status = status;
+    return c;
+  };
+  if (std::abs(alpha) > params_.rotate_in_place_rad) return turnOnTheSpot(Status::Following);
+
+  const double d2 = p_B.squaredNorm();
+  const double curvature = d2 > 1e-12 ? 2.0 * p_B.y() / d2 : 0.0;
+  double v = std::min(params_.max_linear_mps, to_goal / params_.slow_down_s);
+  double w = v * curvature;
+  if (std::abs(w) > w_max) {
+    w = std::copysign(w_max, w);
+    v = std::abs(curvature) > 1e-12 ? std::abs(w / curvature) : v;
+  }
+  for (int attempt = 0; attempt < 4; ++attempt, v *= 0.5, w *= 0.5) {
+    if (arcIsFree(T_O_B, v, w, params_.horizon_s, map)) {
+      c.v_mps = v;
+      c.w_rps = w;
+      c.status = Status::Following;
+      return c;
+    }
+  }
+  return turnOnTheSpot(Status::Blocked);
+}
+
+}  // namespace hitmap::planners

@@ -1,0 +1,140 @@
+#include "hitmap/planners/controller/PurePursuitController.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "hitmap/common/Error.h"
+#include "support/OccupancyMaps.h"
+
+using hitmap::Pose2;
+using hitmap::Vec2;
+using hitmap::Vec2i;
+using hitmap::map::CellClass;
+using hitmap::planners::PurePursuitController;
+using Status = PurePursuitController::Status;
+
+namespace {
+
+constexpr double kRes = 0.1, kFrameS = 0.5;  // the episode's frame period (DESIGN 5.2)
+
+// A window [-2.5, 4.5)^2 m in O; classOf(gx, gy) on global cells.
+template <typename F>
+hitmap::map::OccupancyGrid window(F classOf) {
+  return hitmap::test::makeMap(70, kRes, Vec2i(-25, -25), classOf);
+}
+
+struct Episode {
+  std::vector<Pose2> poses;
+  Status last = Status::NoPath;
+  int frames = 0;
+};
+
+// Runs the controller frame by frame on exact arcs until it reports Reached (or max_frames).
+Episode drive(const PurePursuitController& c, Pose2 pose, const std::vector<Vec2>& path,
+              const hitmap::map::OccupancyGrid& map, int max_frames) {
+  Episode e;
+  e.poses.push_back(pose);
+  for (; e.frames < max_frames; ++e.frames) {
+    const auto cmd = c.compute(pose, path, map);
+    e.last = cmd.status;
+    if (cmd.status == Status::Reached) break;
+    EXPECT_LE(std::abs(cmd.v_mps), c.params().max_linear_mps + 1e-12);
+    EXPECT_LE(std::abs(cmd.w_rps), c.params().max_angular_rps + 1e-12);
+    pose = hitmap::planners::driveArc(pose, cmd.v_mps, cmd.w_rps, kFrameS);
+    e.poses.push_back(pose);
+  }
+  return e;
+}
+
+}  // namespace
+
+TEST(PurePursuitController, FollowsAStraightPathToItsEndAtFullSpeed) {
+  const auto map = window([](int, int) { return CellClass::Traversable; });
+  const PurePursuitController c(PurePursuitController::Params{});
+  const Episode e = drive(c, Pose2(0.0, 0.0, 0.0), {{0.0, 0.0}, {3.0, 0.0}}, map, 100);
+  ASSERT_EQ(e.last, Status::Reached);
+  EXPECT_LT((e.poses.back().translation() - Vec2(3.0, 0.0)).norm(), c.params().goal_tolerance_m + 1e-9);
+  // 3 m at 0.26 m/s in 0.5 s frames: 23 frames, plus a few to slow down for the goal.
+  EXPECT_LE(e.frames, 30);
+  for (const Pose2& p : e.poses) EXPECT_LT(std::abs(p.y), 1e-9);
+}
+
+TEST(PurePursuitController, TakesACorridorCornerWithoutLeavingFreeSpace) {
+  // An L-shaped corridor 1.2 m wide: east along y = 0, then north along x = 2.5; walls everywhere else.
+  const auto map = window([](int gx, int gy) {
+    const bool east = gy >= -6 && gy < 6 && gx >= -20 && gx < 31;
+    const bool north = gx >= 19 && gx < 31 && gy >= -6 && gy < 40;
+    return east || north ? CellClass::Traversable : CellClass::NonTraversable;
+  });
+  const PurePursuitController c(PurePursuitController::Params{});
+  const Episode e = drive(c, Pose2(0.0, 0.0, 0.0), {{0.0, 0.0}, {2.5, 0.0}, {2.5, 3.0}}, map, 200);
+  ASSERT_EQ(e.last, Status::Reached) << "after " << e.frames << " frames";
+  for (const Pose2& p : e.poses) {
+    // Every frame's pose keeps the robot's centre on free cells (the arcs between were checked by the controller).
+    EXPECT_TRUE(map.isFree(p.translation())) << p.x << ", " << p.y;
+  }
+  EXPECT_LE(e.frames, 60);
+}
+
+TEST(PurePursuitController, TurnsOnTheSpotWhenThePathIsBehind) {
+  const auto map = window([](int, int) { return CellClass::Traversable; });
+  const PurePursuitController c(PurePursuitController::Params{});
+  const auto cmd = c.compute(Pose2(0.0, 0.0, 0.0), {{0.0, 0.0}, {-2.0, 0.1}}, map);
+  EXPECT_EQ(cmd.status, Status::Following);
+  EXPECT_EQ(cmd.v_mps, 0.0);
+  EXPECT_DOUBLE_EQ(std::abs(cmd.w_rps), c.params().max_angular_rps);
+  const Episode e = drive(c, Pose2(0.0, 0.0, 0.0), {{0.0, 0.0}, {-2.0, 0.1}}, map, 100);
+  EXPECT_EQ(e.last, Status::Reached);
+}
+
+TEST(PurePursuitController, RefusesToDriveIntoAnObstacleAndSaysBlocked) {
+  // A wall across x = 1 m: the path runs straight through it.
+  const auto map = window([](int gx, int) { return gx == 10 ? CellClass::NonTraversable : CellClass::Traversable; });
+  const PurePursuitController c(PurePursuitController::Params{});
+  const Episode e = drive(c, Pose2(0.0, 0.0, 0.0), {{0.0, 0.0}, {3.0, 0.0}}, map, 40);
+  EXPECT_EQ(e.last, Status::Blocked);
+  for (const Pose2& p : e.poses) EXPECT_TRUE(map.isFree(p.translation())) << p.x;
+  // It stops short of the inflated wall (0.2 m radius + the checked horizon), not in it.
+  EXPECT_LT(e.poses.back().x, 1.0 - 0.2);
+  EXPECT_GT(e.poses.back().x, 0.3);
+}
+
+TEST(PurePursuitController, LeavesTheInflatedMarginItStoppedIn) {
+  // The same wall; the robot stands 0.15 m from it (inside the 0.2 m margin) facing away, the path leads away.
+  const auto map = window([](int gx, int) { return gx == 10 ? CellClass::NonTraversable : CellClass::Traversable; });
+  const PurePursuitController c(PurePursuitController::Params{});
+  const Pose2 start(0.85, 0.0, M_PI);
+  ASSERT_FALSE(map.isFree(start.translation()));
+  const auto cmd = c.compute(start, {{0.85, 0.0}, {-1.5, 0.0}}, map);
+  EXPECT_EQ(cmd.status, Status::Following);
+  EXPECT_GT(cmd.v_mps, 0.0);
+  const Episode e = drive(c, start, {{0.85, 0.0}, {-1.5, 0.0}}, map, 100);
+  EXPECT_EQ(e.last, Status::Reached);
+  // Towards the wall it would not move: the first step into the margin's far side is checked.
+  const auto towards = c.compute(Pose2(0.7, 0.0, 0.0), {{0.7, 0.0}, {3.0, 0.0}}, map);
+  EXPECT_LT(towards.v_mps * c.params().horizon_s, 0.1 + 1e-9);
+}
+
+TEST(PurePursuitController, ReportsNoPathAndReachedAndRefusesBadParams) {
+  const auto map = window([](int, int) { return CellClass::Traversable; });
+  const PurePursuitController c(PurePursuitController::Params{});
+  EXPECT_EQ(c.compute(Pose2(), {}, map).status, Status::NoPath);
+  const auto at = c.compute(Pose2(1.0, 1.0, 0.0), {{0.0, 0.0}, {1.05, 1.0}}, map);
+  EXPECT_EQ(at.status, Status::Reached);
+  EXPECT_EQ(at.v_mps, 0.0);
+  EXPECT_EQ(at.w_rps, 0.0);
+  PurePursuitController::Params bad;
+  bad.lookahead_m = 0.0;
+  try {
+    PurePursuitController x(bad);
+    FAIL() << "lookahead 0 accepted";
+  } catch (const hitmap::Error& err) {
+    EXPECT_NE(std::string(err.what()).find("lookahead_m"), std::string::npos) << err.what();
+  }
+  bad = PurePursuitController::Params{};
+  bad.max_linear_mps = std::nan("");
+  EXPECT_THROW(PurePursuitController{bad}, hitmap::Error);
+}
