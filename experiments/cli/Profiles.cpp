@@ -1,7 +1,6 @@
 #include "Profiles.h"
 
-#include "hitmap/frontier/BindParams.h"
-#include "hitmap/map/BindParams.h"
+#include "hitmap/hitmap/BindParams.h"
 #include "hitmap/sim/BindParams.h"
 
 namespace hitmap::cli {
@@ -25,13 +24,6 @@ SensingProfile sensingProfile(const std::string& name) {
     throw UsageError("--profile '" + name + "' is not a profile (expected sim or real)");
   }
   return p;
-}
-
-void bindParams(io::ParamTable& table, const std::string& prefix, LocalMapper::Params& p) {
-  map::bindParams(table, io::ParamTable::join(prefix, "elevation"), p.elevation);
-  map::bindParams(table, io::ParamTable::join(prefix, "traversability"), p.traversability);
-  map::bindParams(table, io::ParamTable::join(prefix, "inflation"), p.inflation);
-  frontier::bindParams(table, io::ParamTable::join(prefix, "frontiers"), p.frontiers);
 }
 
 void bindParams(io::ParamTable& table, SensingProfile& p) {

@@ -30,7 +30,6 @@ SensingProfile sensingProfile(const std::string& name);
 
 // LocalMapper::Params under prefix: elevation., traversability., inflation., frontiers. (Its place is
 // src/hitmap beside LocalMapper; it lives here until that module takes it.)
-void bindParams(io::ParamTable& table, const std::string& prefix, LocalMapper::Params& p);
 
 // The profile's parameters at the top level: sensor, camera., lidar. and the LocalMapper's groups.
 void bindParams(io::ParamTable& table, SensingProfile& p);

@@ -35,4 +35,17 @@ void bindParams(io::ParamTable& t, const std::string& prefix, DiffDriveRobot::Pa
   HITMAP_PARAM(t, prefix, p, max_substep_rad, "collision check spacing in heading");
 }
 
+void bindParams(io::ParamTable& t, const std::string& prefix, OdometryDrift::Params& p) {
+  HITMAP_PARAM(t, prefix, p, trans_noise_per_m, "translation noise stddev per sqrt(metre) travelled (0: exact)");
+  HITMAP_PARAM(t, prefix, p, rot_noise_per_m, "heading noise stddev (rad) per sqrt(metre) travelled");
+  HITMAP_PARAM(t, prefix, p, yaw_bias_per_m, "systematic heading drift, rad per metre (signed)");
+}
+
+void bindParams(io::ParamTable& t, const std::string& prefix, PlaceRecognizer::Params& p) {
+  HITMAP_PARAM(t, prefix, p, radius_m, "a keyframe this close (true positions) is a loop candidate (authors: 5)");
+  HITMAP_PARAM(t, prefix, p, exclude_recent, "the last k submap ids, the current one included, are never candidates");
+  HITMAP_PARAM(t, prefix, p, xy_noise_m, "stddev of the measured relative translation, per axis");
+  HITMAP_PARAM(t, prefix, p, yaw_noise_rad, "stddev of the measured relative heading");
+}
+
 }  // namespace hitmap::sim

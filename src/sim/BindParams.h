@@ -6,6 +6,8 @@
 #include "hitmap/sim/DepthCamera.h"
 #include "hitmap/sim/DiffDriveRobot.h"
 #include "hitmap/sim/Lidar.h"
+#include "hitmap/sim/OdometryDrift.h"
+#include "hitmap/sim/PlaceRecognizer.h"
 
 namespace hitmap::sim {
 
@@ -14,5 +16,7 @@ namespace hitmap::sim {
 void bindParams(io::ParamTable& table, const std::string& prefix, DepthCamera::Params& p);
 void bindParams(io::ParamTable& table, const std::string& prefix, Lidar::Params& p);
 void bindParams(io::ParamTable& table, const std::string& prefix, DiffDriveRobot::Params& p);
+void bindParams(io::ParamTable& table, const std::string& prefix, OdometryDrift::Params& p);
+void bindParams(io::ParamTable& table, const std::string& prefix, PlaceRecognizer::Params& p);
 
 }  // namespace hitmap::sim

@@ -1,0 +1,26 @@
+#include "hitmap/hitmap/BindParams.h"
+
+#include "hitmap/frontier/BindParams.h"
+#include "hitmap/map/BindParams.h"
+#include "hitmap/roadmap/BindParams.h"
+#include "hitmap/topology/BindParams.h"
+
+namespace hitmap {
+
+void bindParams(io::ParamTable& table, const std::string& prefix, LocalMapper::Params& p) {
+  map::bindParams(table, io::ParamTable::join(prefix, "elevation"), p.elevation);
+  map::bindParams(table, io::ParamTable::join(prefix, "traversability"), p.traversability);
+  map::bindParams(table, io::ParamTable::join(prefix, "inflation"), p.inflation);
+  frontier::bindParams(table, io::ParamTable::join(prefix, "frontiers"), p.frontiers);
+}
+
+void bindParams(io::ParamTable& table, const std::string& prefix, HiTMap::Params& p) {
+  bindParams(table, prefix, p.mapper);
+  roadmap::bindParams(table, io::ParamTable::join(prefix, "roadmap"), p.roadmap);
+  topology::bindParams(table, io::ParamTable::join(prefix, "topology"), p.topology);
+  topology::bindParams(table, io::ParamTable::join(prefix, "local_area"), p.local_area);
+  topology::bindParams(table, io::ParamTable::join(prefix, "loops"), p.loops);
+  HITMAP_PARAM(table, prefix, p, correct_on_loop, "solve the pose graph after each loop candidate");
+}
+
+}  // namespace hitmap
