@@ -1,0 +1,123 @@
+#include "hitmap/sim/Episode.h"
+
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include "hitmap/common/Error.h"
+#include "hitmap/common/Rng.h"
+#include "hitmap/world/HeightFieldRayCaster.h"
+
+namespace hitmap::sim {
+
+const char* terminationName(Termination t) {
+  switch (t) {
+    case Termination::Goal: return "goal";
+    case Termination::Collision: return "collision";
+    case Termination::Timeout: return "timeout";
+    case Termination::Stuck: return "stuck";
+    case Termination::GaveUp: return "gave_up";
+  }
+  return "unknown";
+}
+
+namespace {
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw Error("episode: " + what);
+}
+
+}  // namespace
+
+EpisodeResult runEpisode(const world::World& world, const Pose2& start_W, const Vec2& goal_W, Agent& agent,
+                         const EpisodeParams& p) {
+  require(std::isfinite(p.frame_period_s) && p.frame_period_s > 0.0, "frame_period_s must be finite and > 0");
+  require(p.max_frames >= 1, "max_frames must be >= 1");
+  require(std::isfinite(p.goal_tolerance_m) && p.goal_tolerance_m > 0.0, "goal_tolerance_m must be finite and > 0");
+  require(std::isfinite(p.stuck_window_s) && p.stuck_window_s > 0.0, "stuck_window_s must be finite and > 0");
+  require(std::isfinite(p.stuck_progress_m) && p.stuck_progress_m >= 0.0, "stuck_progress_m must be finite and >= 0");
+  require(goal_W.allFinite() && std::isfinite(world.groundHeight(goal_W.x(), goal_W.y())),
+          "goal (" + std::to_string(goal_W.x()) + ", " + std::to_string(goal_W.y()) + ") is off the map or over a void cell");
+
+  DiffDriveRobot robot(world, start_W, p.robot);  // refuses a start in collision, naming the world
+  const world::HeightFieldRayCaster caster(world);
+  std::unique_ptr<DepthCamera> camera;
+  std::unique_ptr<Lidar> lidar;
+  if (p.lidar)
+    lidar = std::make_unique<Lidar>(caster, p.lidar_params);
+  else
+    camera = std::make_unique<DepthCamera>(caster, p.camera);
+  Rng sensor_rng(Rng::derive(p.seed, 1));
+  OdometryDrift odometry(p.drift, Rng::derive(p.seed, 2), start_W);
+  PlaceRecognizer recognizer(p.recognizer, Rng::derive(p.seed, 3));
+
+  EpisodeResult r;
+  r.trajectory.push_back(start_W);
+  SensorFrame frame;
+  // Goal in O: O is W at the start (the drift starts from the true start pose).
+  const Vec2 goal_O = goal_W;
+  double best_distance = (start_W.translation() - goal_W).norm();
+  double best_time = 0.0;
+  int last_sign = 0;
+  for (int f = 0;; ++f) {
+    const Pose2 T_W_B = robot.pose();
+    const double distance = (T_W_B.translation() - goal_W).norm();
+    r.final_distance_m = distance;
+    r.frames = f;
+    r.time_s = f * p.frame_period_s;
+    if (distance <= p.goal_tolerance_m) {
+      r.termination = Termination::Goal;
+      return r;
+    }
+    if (f >= p.max_frames) {
+      r.termination = Termination::Timeout;
+      return r;
+    }
+    if (distance < best_distance - p.stuck_progress_m) {
+      best_distance = distance;
+      best_time = r.time_s;
+    } else if (r.time_s - best_time > p.stuck_window_s) {
+      r.termination = Termination::Stuck;
+      return r;
+    }
+
+    if (lidar)
+      lidar->capture(T_W_B, sensor_rng, frame);
+    else
+      camera->capture(T_W_B, sensor_rng, frame);
+    AgentInput in;
+    in.frame = static_cast<std::uint32_t>(f);
+    in.time_s = r.time_s;
+    in.cloud_S = &frame.cloud;
+    in.T_O_B = odometry.estimate();
+    in.T_O_S = (in.T_O_B * T_W_B.inverse()).toIso3(0.0) * frame.T_W_S;
+    in.base_z_O = world.groundHeight(T_W_B.x, T_W_B.y);
+    in.goal_O = goal_O;
+    if (p.place_recognition && agent.currentSubmap() >= 0) in.loop_candidate = recognizer.query(agent.currentSubmap(), T_W_B);
+    const AgentCommand cmd = agent.step(in);
+    if (agent.startedSubmap()) recognizer.addKeyframe(agent.currentSubmap(), T_W_B);
+    if (cmd.give_up) {
+      r.termination = Termination::GaveUp;
+      return r;
+    }
+    require(std::isfinite(cmd.v_mps) && std::isfinite(cmd.w_rps), "the agent commanded a non-finite velocity");
+    const int sign = cmd.v_mps > 1e-6 ? 1 : cmd.v_mps < -1e-6 ? -1 : 0;
+    if (sign != 0) {
+      if (last_sign != 0 && sign != last_sign) ++r.reversals;
+      last_sign = sign;
+    }
+    const DiffDriveRobot::MoveResult m = robot.move(cmd.v_mps, cmd.w_rps, p.frame_period_s);
+    odometry.update(m.delta);
+    r.path_length_m += m.distance_m;
+    r.trajectory.push_back(robot.pose());
+    if (m.collided) {
+      r.frames = f + 1;
+      r.time_s = r.frames * p.frame_period_s;
+      r.final_distance_m = (robot.pose().translation() - goal_W).norm();
+      r.termination = Termination::Collision;
+      return r;
+    }
+  }
+}
+
+}  // namespace hitmap::sim

@@ -1,0 +1,90 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hitmap/common/Pose2.h"
+#include "hitmap/common/Types.h"
+#include "hitmap/sim/DepthCamera.h"
+#include "hitmap/sim/DiffDriveRobot.h"
+#include "hitmap/sim/Lidar.h"
+#include "hitmap/sim/OdometryDrift.h"
+#include "hitmap/sim/PlaceRecognizer.h"
+#include "hitmap/sim/SensorFrame.h"
+#include "hitmap/world/World.h"
+
+namespace hitmap::sim {
+
+// What the robot's software receives each frame: only what a robot has (DESIGN 2) - the cloud in the sensor
+// frame, the sensor and body poses in the odometry frame O, the goal in O, and a loop candidate if place
+// recognition fired. O coincides with the world frame at the start pose, then drifts.
+struct AgentInput {
+  std::uint32_t frame = 0;
+  double time_s = 0.0;
+  const pcl::PointCloud<pcl::PointXYZ>* cloud_S = nullptr;
+  Iso3 T_O_S = Iso3::Identity();
+  Pose2 T_O_B;
+  double base_z_O = 0.0;  // height of the ground under the robot (a robot knows its own wheels' height)
+  Vec2 goal_O = Vec2::Zero();
+  std::optional<PlaceRecognizer::Candidate> loop_candidate;
+};
+
+struct AgentCommand {
+  double v_mps = 0.0;
+  double w_rps = 0.0;
+  bool give_up = false;  // the agent declares the goal unreachable
+};
+
+// The robot's software: mapping, planning and control, one call per frame. A new planner plugs in here from
+// above (sim may not see planners); tests use small scripted agents.
+class Agent {
+ public:
+  virtual ~Agent() = default;
+  // Called once per frame after sensing; onNewSubmap() tells the simulator to add a place-recognition keyframe.
+  virtual AgentCommand step(const AgentInput& input) = 0;
+  // The submap id the agent is in after the last step (-1: none), and whether it started one in that step:
+  // the simulator keeps a place-recognition keyframe per submap.
+  virtual int currentSubmap() const { return -1; }
+  virtual bool startedSubmap() const { return false; }
+};
+
+enum class Termination { Goal, Collision, Timeout, Stuck, GaveUp };
+const char* terminationName(Termination t);  // "goal", "collision", "timeout", "stuck", "gave_up"
+
+// The episode loop (DESIGN 3): sense, hand to the agent, move the true robot, record; until the goal (true
+// distance within goal_tolerance_m), a collision with the ground truth (the robot stops at the contact), max
+// frames, no progress (the true distance to the goal not improved by stuck_progress_m within stuck_window_s),
+// or the agent giving up.
+struct EpisodeParams {
+  double frame_period_s = 0.5;
+  int max_frames = 2000;
+  double goal_tolerance_m = 0.3;
+  double stuck_window_s = 60.0;
+  double stuck_progress_m = 0.25;
+  bool lidar = false;  // false: the depth camera
+  DepthCamera::Params camera;
+  Lidar::Params lidar_params;
+  DiffDriveRobot::Params robot;
+  OdometryDrift::Params drift;
+  bool place_recognition = false;
+  PlaceRecognizer::Params recognizer;
+  std::uint64_t seed = 1;
+};
+
+struct EpisodeResult {
+  Termination termination = Termination::Timeout;
+  int frames = 0;
+  double time_s = 0.0;
+  double path_length_m = 0.0;
+  int reversals = 0;              // sign changes of the commanded linear velocity (ignoring stops)
+  double final_distance_m = 0.0;  // true distance to the goal at the end
+  std::vector<Pose2> trajectory;  // true poses, one per frame, the start first
+};
+
+// Throws hitmap::Error for bad parameters, a start in collision or off the map, or a goal off the map.
+EpisodeResult runEpisode(const world::World& world, const Pose2& start_W, const Vec2& goal_W, Agent& agent,
+                         const EpisodeParams& params);
+
+}  // namespace hitmap::sim

@@ -1,0 +1,145 @@
+#include "hitmap/sim/Episode.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <string>
+
+#include "hitmap/common/Error.h"
+#include "hitmap/world/WorldLoader.h"
+
+using hitmap::Pose2;
+using hitmap::Vec2;
+using hitmap::sim::AgentCommand;
+using hitmap::sim::AgentInput;
+using hitmap::sim::EpisodeParams;
+using hitmap::sim::Termination;
+
+namespace {
+
+// A scripted agent: a function of the input.
+class Scripted : public hitmap::sim::Agent {
+ public:
+  explicit Scripted(std::function<AgentCommand(const AgentInput&)> f) : f_(std::move(f)) {}
+  AgentCommand step(const AgentInput& in) override {
+    last = in;
+    ++calls;
+    return f_(in);
+  }
+  AgentInput last;
+  int calls = 0;
+
+ private:
+  std::function<AgentCommand(const AgentInput&)> f_;
+};
+
+// Heads for the goal in O: turn towards it, then drive.
+AgentCommand headFor(const AgentInput& in) {
+  const Vec2 d = in.T_O_B.inverse() * in.goal_O;
+  const double a = std::atan2(d.y(), d.x());
+  return std::abs(a) > 0.2 ? AgentCommand{0.0, a > 0 ? 1.0 : -1.0, false} : AgentCommand{0.26, a, false};
+}
+
+const hitmap::world::World& bugtrap() {
+  static const hitmap::world::World w = hitmap::world::loadWorld("scene:bugtrap");
+  return w;
+}
+
+}  // namespace
+
+TEST(Episode, ReachesANearGoalAndCountsFramesTimeAndPath) {
+  Scripted agent(headFor);
+  const Pose2 start(7.5, 4.5, M_PI / 2);
+  const auto r = hitmap::sim::runEpisode(bugtrap(), start, Vec2(7.5, 6.0), agent, EpisodeParams{});
+  EXPECT_EQ(r.termination, Termination::Goal);
+  // 1.5 m less the 0.3 m tolerance at 0.13 m a frame: 10 frames.
+  EXPECT_EQ(r.frames, 10);
+  EXPECT_DOUBLE_EQ(r.time_s, 5.0);
+  EXPECT_NEAR(r.path_length_m, 1.3, 1e-9);
+  EXPECT_EQ(r.trajectory.size(), 11u);
+  EXPECT_LE(r.final_distance_m, 0.3);
+  EXPECT_EQ(agent.calls, 10);
+  EXPECT_GT(agent.last.cloud_S->size(), 1000u);
+  // No drift: the odometry is the truth, and O is W.
+  EXPECT_NEAR(agent.last.T_O_B.y, r.trajectory[9].y, 1e-9);
+  EXPECT_EQ(r.reversals, 0);
+}
+
+TEST(Episode, EndsOnACollisionWithTheGroundTruthWithTheRobotStoppedAtTheContact) {
+  Scripted agent([](const AgentInput&) { return AgentCommand{0.26, 0.0, false}; });
+  // North from the start is the trap's wall.
+  const auto r = hitmap::sim::runEpisode(bugtrap(), Pose2(7.5, 4.5, M_PI / 2), Vec2(7.5, 14.0), agent, EpisodeParams{});
+  EXPECT_EQ(r.termination, Termination::Collision);
+  EXPECT_GT(r.frames, 3);
+  EXPECT_LT(r.frames, 40);
+  EXPECT_FALSE(bugtrap().collidesDisc(r.trajectory.back().translation(), 0.2 - 0.03));
+}
+
+TEST(Episode, TimeoutStuckAndGiveUpEndItCleanly) {
+  EpisodeParams p;
+  p.max_frames = 12;
+  Scripted idle([](const AgentInput&) { return AgentCommand{}; });
+  const auto timeout = hitmap::sim::runEpisode(bugtrap(), Pose2(7.5, 4.5, 0.0), Vec2(7.5, 14.0), idle, p);
+  EXPECT_EQ(timeout.termination, Termination::Timeout);
+  EXPECT_EQ(timeout.frames, 12);
+
+  p.max_frames = 1000;
+  p.stuck_window_s = 5.0;
+  Scripted spin([](const AgentInput&) { return AgentCommand{0.0, 1.0, false}; });
+  const auto stuck = hitmap::sim::runEpisode(bugtrap(), Pose2(7.5, 4.5, 0.0), Vec2(7.5, 14.0), spin, p);
+  EXPECT_EQ(stuck.termination, Termination::Stuck);
+  EXPECT_EQ(stuck.frames, 11);  // no progress for more than 5 s of 0.5 s frames
+
+  Scripted quit([](const AgentInput& in) { return AgentCommand{0.0, 0.0, in.frame == 3}; });
+  const auto gave_up = hitmap::sim::runEpisode(bugtrap(), Pose2(7.5, 4.5, 0.0), Vec2(7.5, 14.0), quit, p);
+  EXPECT_EQ(gave_up.termination, Termination::GaveUp);
+  EXPECT_EQ(gave_up.frames, 3);
+  EXPECT_STREQ(hitmap::sim::terminationName(gave_up.termination), "gave_up");
+}
+
+TEST(Episode, CountsReversalsOfTheLinearVelocity) {
+  EpisodeParams p;
+  p.max_frames = 9;
+  Scripted shuttle([](const AgentInput& in) {
+    return AgentCommand{in.frame % 4 < 2 ? 0.2 : -0.2, 0.0, false};  // + + - - + + - - +
+  });
+  const auto r = hitmap::sim::runEpisode(bugtrap(), Pose2(7.5, 4.5, 0.0), Vec2(7.5, 14.0), shuttle, p);
+  EXPECT_EQ(r.reversals, 4);
+}
+
+TEST(Episode, TheSameSeedGivesTheSameDriftedRun) {
+  EpisodeParams p;
+  p.max_frames = 30;
+  p.drift.trans_noise_per_m = 0.05;
+  p.drift.yaw_bias_per_m = 0.01;
+  p.seed = 42;
+  SCOPED_TRACE("seed 42");
+  auto once = [&] {
+    Scripted agent(headFor);
+    hitmap::sim::runEpisode(bugtrap(), Pose2(7.5, 4.5, M_PI / 2), Vec2(6.0, 6.5), agent, p);
+    return agent.last.T_O_B;
+  };
+  const Pose2 a = once(), b = once();
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(a.yaw, b.yaw);
+}
+
+TEST(Episode, RefusesAGoalOffTheMapAStartInAnObstacleAndBadParams) {
+  Scripted agent(headFor);
+  auto message = [&](const Pose2& s, const Vec2& g, const EpisodeParams& p) {
+    try {
+      hitmap::sim::runEpisode(bugtrap(), s, g, agent, p);
+    } catch (const hitmap::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(Pose2(7.5, 4.5, 0.0), Vec2(50.0, 50.0), EpisodeParams{}).find("goal (50"), std::string::npos);
+  EXPECT_NE(message(Pose2(0.0, 0.0, 0.0), Vec2(7.5, 6.0), EpisodeParams{}).find("collision"), std::string::npos);
+  EpisodeParams bad;
+  bad.frame_period_s = 0.0;
+  EXPECT_NE(message(Pose2(7.5, 4.5, 0.0), Vec2(7.5, 6.0), bad).find("frame_period_s"), std::string::npos);
+  EXPECT_EQ(agent.calls, 0);
+}
