@@ -35,7 +35,7 @@ EpisodeResult runEpisode(const world::World& world, const Pose2& start_W, const 
   require(p.max_frames >= 1, "max_frames must be >= 1");
   require(std::isfinite(p.goal_tolerance_m) && p.goal_tolerance_m > 0.0, "goal_tolerance_m must be finite and > 0");
   require(std::isfinite(p.stuck_window_s) && p.stuck_window_s > 0.0, "stuck_window_s must be finite and > 0");
-  require(std::isfinite(p.stuck_progress_m) && p.stuck_progress_m >= 0.0, "stuck_progress_m must be finite and >= 0");
+  require(std::isfinite(p.stuck_radius_m) && p.stuck_radius_m >= 0.0, "stuck_radius_m must be finite and >= 0");
   require(goal_W.allFinite() && std::isfinite(world.groundHeight(goal_W.x(), goal_W.y())),
           "goal (" + std::to_string(goal_W.x()) + ", " + std::to_string(goal_W.y()) + ") is off the map or over a void cell");
 
@@ -56,8 +56,8 @@ EpisodeResult runEpisode(const world::World& world, const Pose2& start_W, const 
   SensorFrame frame;
   // Goal in O: O is W at the start (the drift starts from the true start pose).
   const Vec2 goal_O = goal_W;
-  double best_distance = (start_W.translation() - goal_W).norm();
-  double best_time = 0.0;
+  Vec2 spot = start_W.translation();  // where the robot was when the stuck window began
+  double spot_time = 0.0;
   int last_sign = 0;
   for (int f = 0;; ++f) {
     const Pose2 T_W_B = robot.pose();
@@ -73,10 +73,10 @@ EpisodeResult runEpisode(const world::World& world, const Pose2& start_W, const 
       r.termination = Termination::Timeout;
       return r;
     }
-    if (distance < best_distance - p.stuck_progress_m) {
-      best_distance = distance;
-      best_time = r.time_s;
-    } else if (r.time_s - best_time > p.stuck_window_s) {
+    if ((T_W_B.translation() - spot).norm() > p.stuck_radius_m) {
+      spot = T_W_B.translation();
+      spot_time = r.time_s;
+    } else if (r.time_s - spot_time > p.stuck_window_s) {
       r.termination = Termination::Stuck;
       return r;
     }

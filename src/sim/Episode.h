@@ -55,14 +55,15 @@ const char* terminationName(Termination t);  // "goal", "collision", "timeout", 
 
 // The episode loop (DESIGN 3): sense, hand to the agent, move the true robot, record; until the goal (true
 // distance within goal_tolerance_m), a collision with the ground truth (the robot stops at the contact), max
-// frames, no progress (the true distance to the goal not improved by stuck_progress_m within stuck_window_s),
-// or the agent giving up.
+// frames, no progress (the robot stayed within stuck_radius_m of one spot for stuck_window_s), or the agent
+// giving up. Progress is movement, not the distance to the goal: leaving a bug trap means driving away from
+// the goal for a long time.
 struct EpisodeParams {
   double frame_period_s = 0.5;
   int max_frames = 2000;
   double goal_tolerance_m = 0.3;
   double stuck_window_s = 60.0;
-  double stuck_progress_m = 0.25;
+  double stuck_radius_m = 0.5;
   bool lidar = false;  // false: the depth camera
   DepthCamera::Params camera;
   Lidar::Params lidar_params;

@@ -89,7 +89,7 @@ TEST(Episode, TimeoutStuckAndGiveUpEndItCleanly) {
   Scripted spin([](const AgentInput&) { return AgentCommand{0.0, 1.0, false}; });
   const auto stuck = hitmap::sim::runEpisode(bugtrap(), Pose2(7.5, 4.5, 0.0), Vec2(7.5, 14.0), spin, p);
   EXPECT_EQ(stuck.termination, Termination::Stuck);
-  EXPECT_EQ(stuck.frames, 11);  // no progress for more than 5 s of 0.5 s frames
+  EXPECT_EQ(stuck.frames, 11);  // within 0.5 m of one spot for more than 5 s of 0.5 s frames
 
   Scripted quit([](const AgentInput& in) { return AgentCommand{0.0, 0.0, in.frame == 3}; });
   const auto gave_up = hitmap::sim::runEpisode(bugtrap(), Pose2(7.5, 4.5, 0.0), Vec2(7.5, 14.0), quit, p);
