@@ -36,7 +36,7 @@ elevation:
   max_variance_m2: 10000.0               # variance ceiling of points and cells
   noise_a_m: 0.018                       # point height sigma = a + b * range^2: a
   noise_b_per_m: 0.0006                  # point height sigma = a + b * range^2: b
-  vertical_span_m: 0.04                  # a cell whose points of one frame span more takes their top (.inf: off)
+  vertical_span_m: 0.0                   # a cell whose points of one frame span more is vertical: top kept, refused (0: auto, .inf: off)
 traversability:
   window_radius_cells: 2                 # k: the feature window is (2k+1)^2 cells (authors: 2)
   min_valid: 8                           # valid cells needed in the window, centre included (authors: 8)

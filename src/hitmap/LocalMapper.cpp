@@ -22,7 +22,8 @@ LocalMappingTimes LocalMapper::update(const pcl::PointCloud<pcl::PointXYZ>& clou
   stage.reset();
   const map::WindowGrid grid = elevation_.grid();
   elevation_.unroll(heights_, variances_);
-  traversability_.update(grid, heights_, variances_);
+  elevation_.unrollVertical(vertical_);
+  traversability_.update(grid, heights_, variances_, vertical_);
   times.traversability_ms = stage.elapsedMs();
 
   stage.reset();
@@ -39,7 +40,8 @@ LocalMappingTimes LocalMapper::update(const pcl::PointCloud<pcl::PointXYZ>& clou
 
 std::size_t LocalMapper::memoryBytes() const {
   return elevation_.memoryBytes() + traversability_.memoryBytes() + inflation_.memoryBytes() +
-         detector_.memoryBytes() + frontiers_.memoryBytes() + (heights_.capacity() + variances_.capacity()) * sizeof(float);
+         detector_.memoryBytes() + frontiers_.memoryBytes() + (heights_.capacity() + variances_.capacity()) * sizeof(float) +
+         vertical_.capacity();
 }
 
 }  // namespace hitmap

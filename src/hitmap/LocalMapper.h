@@ -64,6 +64,7 @@ class LocalMapper {
   frontier::FrontierResult frontiers_;
   map::IntegrationStats last_integration_;
   std::vector<float> heights_, variances_;
+  std::vector<std::uint8_t> vertical_;
   int robot_ix_ = 0, robot_iy_ = 0;
 };
 

@@ -14,7 +14,7 @@ void bindParams(io::ParamTable& t, const std::string& prefix, LocalElevationMap:
   HITMAP_PARAM(t, prefix, p, max_variance_m2, "variance ceiling of points and cells");
   HITMAP_PARAM(t, prefix, p, noise_a_m, "point height sigma = a + b * range^2: a");
   HITMAP_PARAM(t, prefix, p, noise_b_per_m, "point height sigma = a + b * range^2: b");
-  HITMAP_PARAM(t, prefix, p, vertical_span_m, "a cell whose points of one frame span more takes their top (.inf: off)",
+  HITMAP_PARAM(t, prefix, p, vertical_span_m, "a cell whose points of one frame span more is vertical: top kept, refused (0: auto, .inf: off)",
                NonFinite::AllowInfinity);
 }
 

@@ -220,7 +220,7 @@ IntegrationStats GlobalElevationMap::integrate(const pcl::PointCloud<pcl::PointX
   Submap& sub = submaps_[static_cast<std::size_t>(current_)];
   const Pose2 T_M_O = sub.T_O_M.inverse();
   // No exact reserve here: that would defeat the vector's geometric growth (a copy of the submap per frame).
-  const float span = static_cast<float>(params_.vertical_span_m);
+  const float span = verticalSpanThreshold(params_.vertical_span_m, params_.resolution_m);
   for (Scratch& s : scratch_) {
     // A vertical surface in the frame cell: the observation is its top (as LocalElevationMap::Params).
     if (s.hi - s.lo > span && s.h.count > 0 && s.hi > s.h.height) {

@@ -82,7 +82,7 @@ class GlobalElevationMap {
     double max_variance_m2 = 1e4;
     double noise_a_m = 0.018;
     double noise_b_per_m = 0.0006;
-    double vertical_span_m = 0.04;  // a frame cell whose points span more takes their top (infinity: off)
+    double vertical_span_m = 0.0;  // a frame cell whose points span more takes their top (0: automatic, inf: off)
 
     // The fusion-related fields of a local map's Params, and this map's resolution.
     static Params fromLocal(const LocalElevationMap::Params& local);

@@ -3,6 +3,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -59,8 +60,8 @@ HeightFusionParams makeFusionParams(const MapParams& p, Require&& require) {
   require(std::isfinite(p.noise_a_m) && p.noise_a_m >= 0.0, "noise_a_m", "must be finite and >= 0", p.noise_a_m);
   require(std::isfinite(p.noise_b_per_m) && p.noise_b_per_m >= 0.0, "noise_b_per_m", "must be finite and >= 0",
           p.noise_b_per_m);
-  require(!std::isnan(p.vertical_span_m) && p.vertical_span_m > 0.0, "vertical_span_m", "must be > 0 (infinity: off)",
-          p.vertical_span_m);
+  require(!std::isnan(p.vertical_span_m) && p.vertical_span_m >= 0.0, "vertical_span_m",
+          "must be >= 0 (0: automatic, infinity: off)", p.vertical_span_m);
   HeightFusionParams f;
   f.gate_sq = static_cast<float>(p.mahalanobis_threshold * p.mahalanobis_threshold);
   f.min_variance_m2 = static_cast<float>(p.min_variance_m2);
@@ -68,6 +69,12 @@ HeightFusionParams makeFusionParams(const MapParams& p, Require&& require) {
   f.noise_a_m = static_cast<float>(p.noise_a_m);
   f.noise_b_per_m = static_cast<float>(p.noise_b_per_m);
   return f;
+}
+
+// The vertical-span threshold of a map (LocalElevationMap::Params::vertical_span_m): the parameter, or for 0
+// max(0.04, 0.4 resolution) - above the height a 15 deg ramp spans in one cell, diagonally (0.38 resolution).
+inline float verticalSpanThreshold(double vertical_span_m, double resolution_m) {
+  return static_cast<float>(vertical_span_m > 0.0 ? vertical_span_m : std::max(0.04, 0.4 * resolution_m));
 }
 
 // Height variance of a point at range_sq (squared distance from the sensor, m^2): sigma = a + b * range^2,

@@ -66,6 +66,8 @@ LocalElevationMap::LocalElevationMap(const Params& params) : params_(params) {
   grid_.resolution_m = p.resolution_m;
   cells_.assign(static_cast<std::size_t>(n_) * n_, HeightCell{});
   frame_span_.assign(cells_.size(), FrameSpan{});
+  vertical_.assign(cells_.size(), 0);
+  span_threshold_ = verticalSpanThreshold(p.vertical_span_m, p.resolution_m);
   touched_.reserve(cells_.size());
   cells_.shrink_to_fit();
 
@@ -142,14 +144,17 @@ IntegrationStats LocalElevationMap::integrate(const pcl::PointCloud<pcl::PointXY
         }
       });
   // Vertical surfaces: the cell keeps the top of the frame's points (see Params::vertical_span_m).
-  const float span = static_cast<float>(params_.vertical_span_m);
+  const float span = span_threshold_;
   for (std::uint32_t key : touched_) {
     HeightCell& c = cells_[key];
     FrameSpan& f = frame_span_[key];
-    if (f.hi - f.lo > span && c.count > 0 && f.hi > c.height) {
-      c.height = f.hi;
-      c.count = 1;
-      ++stats.raised_cells;
+    if (f.hi - f.lo > span && c.count > 0) {
+      vertical_[key] = 1;
+      if (f.hi > c.height) {
+        c.height = f.hi;
+        c.count = 1;
+        ++stats.raised_cells;
+      }
     }
     f = FrameSpan{};
   }
@@ -164,15 +169,36 @@ IntegrationStats LocalElevationMap::integrate(const pcl::PointCloud<pcl::PointXY
   return stats;
 }
 
-void LocalElevationMap::clear() { std::fill(cells_.begin(), cells_.end(), HeightCell{}); }
+void LocalElevationMap::clear() {
+  std::fill(cells_.begin(), cells_.end(), HeightCell{});
+  std::fill(vertical_.begin(), vertical_.end(), 0);
+}
+
+bool LocalElevationMap::isVertical(int ix, int iy) const {
+  cellAt(ix, iy);  // range check
+  return vertical_[slot(ix, iy)] != 0;
+}
+
+void LocalElevationMap::unrollVertical(std::vector<std::uint8_t>& vertical) const {
+  if (vertical.size() != vertical_.size()) vertical.resize(vertical_.size());
+  for (int iy = 0; iy < n_; ++iy) {
+    const std::uint8_t* row = vertical_.data() + static_cast<std::size_t>(circularIndex(iy, start_y_, n_)) * n_;
+    std::uint8_t* out = vertical.data() + static_cast<std::size_t>(iy) * n_;
+    for (int ix = 0, sx = start_x_; ix < n_; ++ix, sx = (sx + 1 == n_ ? 0 : sx + 1)) out[ix] = row[sx];
+  }
+}
 
 void LocalElevationMap::clearColumn(int sx) {
-  for (int sy = 0; sy < n_; ++sy) cells_[static_cast<std::size_t>(sy) * n_ + sx] = HeightCell{};
+  for (int sy = 0; sy < n_; ++sy) {
+    cells_[static_cast<std::size_t>(sy) * n_ + sx] = HeightCell{};
+    vertical_[static_cast<std::size_t>(sy) * n_ + sx] = 0;
+  }
 }
 
 void LocalElevationMap::clearRow(int sy) {
   const auto begin = cells_.begin() + static_cast<std::ptrdiff_t>(sy) * n_;
   std::fill(begin, begin + n_, HeightCell{});
+  std::fill(vertical_.begin() + static_cast<std::ptrdiff_t>(sy) * n_, vertical_.begin() + static_cast<std::ptrdiff_t>(sy + 1) * n_, 0);
 }
 
 const HeightCell& LocalElevationMap::cellAt(int ix, int iy) const {
@@ -213,7 +239,7 @@ void LocalElevationMap::unroll(std::vector<float>& height, std::vector<float>& v
 
 std::size_t LocalElevationMap::memoryBytes() const {
   return sizeof(*this) + cells_.capacity() * sizeof(HeightCell) +
-         frame_span_.capacity() * sizeof(FrameSpan) + touched_.capacity() * sizeof(std::uint32_t);
+         frame_span_.capacity() * sizeof(FrameSpan) + touched_.capacity() * sizeof(std::uint32_t) + vertical_.capacity();
 }
 
 }  // namespace hitmap::map

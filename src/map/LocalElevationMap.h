@@ -85,13 +85,15 @@ class LocalElevationMap {
     // coefficient, applied to range^2 as our DepthCamera's noise grows (sigma 3.3 cm at 5 m, 15 cm at 15 m).
     double noise_a_m = 0.018;
     double noise_b_per_m = 0.0006;
-    // A cell whose points of one frame span more than this in height holds a vertical surface (a wall's
-    // face): it takes the frame's highest point, as a wall keeps its top. Without this the face's points,
-    // each within the gate of the mean before it, are averaged into a short ramp below the top (a 0.09 m wall
-    // seen face-on read 0.06 m). infinity: off (GEM). Noise-free floor spans 0; a ramp's cell spans
-    // res * tan(slope) and reads its top, a uniform shift its plane fit does not notice. With a noisy sensor
-    // the points of a floor cell span about 4 sigma: raise this above that (or off), or floors read high.
-    double vertical_span_m = 0.04;
+    // A cell whose points of one frame span more than this in height holds a vertical surface (a wall's face,
+    // the edge of a drop): it takes the frame's highest point, as a wall keeps its top, and is flagged
+    // vertical (isVertical(); Traversability refuses it) until it leaves the window. Without this the face's
+    // points, each within the gate of the mean before it, averaged into a short ramp below the top (a 0.09 m
+    // wall seen face-on read 0.06 m and passed the step test), and a cell holding a drop's edge took the top and
+    // grew the plateau over the edge. 0: automatic, max(0.04, 0.4 resolution_m) - above what a 15 deg ramp
+    // spans in one cell, diagonally (steeper ramps at coarse cells may be refused); infinity: off (GEM). With a noisy sensor the points of a
+    // floor cell span about 4 sigma: raise it above that (or off), or floors read high and refused.
+    double vertical_span_m = 0.0;
   };
 
   LocalElevationMap();  // default Params
@@ -123,11 +125,15 @@ class LocalElevationMap {
   float height(int ix, int iy) const;
   float variance(int ix, int iy) const;
   std::uint32_t count(int ix, int iy) const { return cellAt(ix, iy).count; }
+  // The cell held a vertical surface in some frame since it entered the window (see Params::vertical_span_m).
+  bool isVertical(int ix, int iy) const;
   const HeightCell& cell(int ix, int iy) const { return cellAt(ix, iy); }
 
   // Window-ordered copies of the layers (NaN for unknown cells in both); resizes only when the sizes differ,
   // so a caller that keeps its vectors pays no allocation per frame.
   void unroll(std::vector<float>& height, std::vector<float>& variance) const;
+  // The vertical flags in window order (1: vertical), resized like unroll's layers.
+  void unrollVertical(std::vector<std::uint8_t>& vertical) const;
 
   // Bytes held (the cell buffer's capacity and the object): constant over a run.
   std::size_t memoryBytes() const;
@@ -147,6 +153,8 @@ class LocalElevationMap {
   Vec2i origin_cell_ = Vec2i::Zero();
   int start_x_ = 0, start_y_ = 0;  // storage slot of window cell 0 per axis: floorMod(origin_cell_, n_)
   std::vector<HeightCell> cells_;  // storage order: slot (sx, sy) at sy * n_ + sx
+  std::vector<std::uint8_t> vertical_;  // storage order, as cells_
+  float span_threshold_ = 0.0f;         // the effective vertical_span_m
   // Scratch of integrate(): per slot the lowest and highest point of the frame (NaN: untouched), and the
   // slots touched.
   struct FrameSpan {  // interleaved: one cache line holds both

@@ -94,6 +94,11 @@ void Traversability::resize(std::size_t cells, int size) {
 
 void Traversability::update(const WindowGrid& grid, const std::vector<float>& heights_m,
                             const std::vector<float>& variances_m2) {
+  update(grid, heights_m, variances_m2, {});
+}
+
+void Traversability::update(const WindowGrid& grid, const std::vector<float>& heights_m,
+                            const std::vector<float>& variances_m2, const std::vector<std::uint8_t>& vertical) {
   if (grid.size <= 0 || grid.size > kMaxWindowCells)
     refuse("window size must be in [1, " + std::to_string(kMaxWindowCells) + "] cells, got " +
            std::to_string(grid.size));
@@ -102,6 +107,9 @@ void Traversability::update(const WindowGrid& grid, const std::vector<float>& he
   const std::size_t cells = grid.cellCount();
   if (heights_m.size() != cells)
     refuse("heights has " + std::to_string(heights_m.size()) + " cells, the window " + std::to_string(cells));
+  if (!vertical.empty() && vertical.size() != cells)
+    refuse("vertical has " + std::to_string(vertical.size()) + " cells, the window " + std::to_string(cells) +
+           " (or give none)");
   if (!variances_m2.empty() && variances_m2.size() != cells)
     refuse("variances has " + std::to_string(variances_m2.size()) + " cells, the window " +
            std::to_string(cells) + " (or give none)");
@@ -326,7 +334,11 @@ void Traversability::update(const WindowGrid& grid, const std::vector<float>& he
       roughness_m_[i] = static_cast<float>(f.rough);
       step_m_[i] = static_cast<float>(f.step);
       score_[i] = static_cast<float>(f.score);
-      if (f.score >= threshold && f.step <= step_max) {
+      if (!vertical.empty() && vertical[i]) {
+        classes_[i] = CellClass::NonTraversable;
+        ++counts_.non_traversable;
+        ++counts_.vertical;
+      } else if (f.score >= threshold && f.step <= step_max) {
         classes_[i] = CellClass::Traversable;
         ++counts_.traversable;
       } else {

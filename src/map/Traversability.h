@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -91,6 +92,7 @@ class Traversability {
     std::size_t non_traversable = 0;
     std::size_t step_refused = 0;   // NonTraversable with score >= threshold, refused by the step only
     std::size_t refit = 0;          // cells judged by the fit without the cells far above them
+    std::size_t vertical = 0;       // NonTraversable because they held a vertical surface
   };
 
   // Throws hitmap::Error naming the first invalid parameter.
@@ -101,6 +103,10 @@ class Traversability {
   // heights_m: window order, NaN = unknown, size grid.cellCount(). variances_m2: the same size, or empty
   // (no variance gate). Throws hitmap::Error on a size mismatch or a bad grid (size <= 0, resolution <= 0).
   void update(const WindowGrid& grid, const std::vector<float>& heights_m, const std::vector<float>& variances_m2);
+  // The same, with the cells that held a vertical surface (LocalElevationMap::unrollVertical; 1: vertical, same
+  // size, or empty) refused whatever their features say: a wall's face or a drop's edge is no standing room.
+  void update(const WindowGrid& grid, const std::vector<float>& heights_m, const std::vector<float>& variances_m2,
+              const std::vector<std::uint8_t>& vertical);
 
   const WindowGrid& grid() const { return grid_; }
   const std::vector<float>& slope_rad() const { return slope_rad_; }

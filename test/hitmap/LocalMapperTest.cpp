@@ -68,3 +68,4 @@ TEST(LocalMapper, LowWallSeenByTheLidarIsRefusedAndTheFloorBehindItIsTraversable
   EXPECT_EQ(reached_behind, 0) << "the wave from the robot must not cross the wall";
   EXPECT_GT(fr.reached_count, 100u);
 }
+
