@@ -16,4 +16,7 @@ class Error : public std::runtime_error {
 std::string fileError(const std::string& file, const std::string& what);
 std::string fileError(const std::string& file, int line, const std::string& what);
 
+// A number as messages print it (ostream's default format: 5, 0.25, 1e-09, inf, nan).
+std::string formatNumber(double value);
+
 }  // namespace hitmap

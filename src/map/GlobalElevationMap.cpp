@@ -17,14 +17,8 @@ constexpr double kMaxCellIndex = 1073741824.0;  // 2^30, as LocalElevationMap
 constexpr double kMaxBaseZ = 1e6;
 constexpr double kMaxAnchor_m = 1e6;
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 void require(bool ok, const std::string& key, const std::string& what, double value) {
-  if (!ok) throw Error("GlobalElevationMap: " + key + " " + what + ", got " + num(value));
+  if (!ok) throw Error("GlobalElevationMap: " + key + " " + what + ", got " + formatNumber(value));
 }
 
 bool finitePose(const Pose2& p) {
@@ -32,7 +26,7 @@ bool finitePose(const Pose2& p) {
          std::abs(p.y) <= kMaxAnchor_m;
 }
 
-std::string poseText(const Pose2& p) { return "(" + num(p.x) + ", " + num(p.y) + ", " + num(p.yaw) + ")"; }
+std::string poseText(const Pose2& p) { return "(" + formatNumber(p.x) + ", " + formatNumber(p.y) + ", " + formatNumber(p.yaw) + ")"; }
 
 }  // namespace
 
@@ -164,7 +158,7 @@ IntegrationStats GlobalElevationMap::integrate(const pcl::PointCloud<pcl::PointX
     throw Error("GlobalElevationMap::integrate: no submap yet; call beginSubmap() before the first frame");
   if (!T_O_S.matrix().allFinite()) throw Error("GlobalElevationMap::integrate: T_O_S is not finite");
   if (!std::isfinite(base_z_O) || std::abs(base_z_O) > kMaxBaseZ)
-    throw Error("GlobalElevationMap::integrate: base_z_O must be finite and within +-1e6 m, got " + num(base_z_O));
+    throw Error("GlobalElevationMap::integrate: base_z_O must be finite and within +-1e6 m, got " + formatNumber(base_z_O));
 
   // A new frame number marks the cells of this frame; on wrap-around every stale stamp is cleared.
   if (++frame_ == 0) {
@@ -372,8 +366,8 @@ void GlobalElevationMap::extract(const WindowGrid& grid, std::vector<float>& hei
                                  std::vector<float>& variances) const {
   const double res = params_.resolution_m;
   if (!(grid.size >= 0 && std::abs(grid.resolution_m - res) <= 1e-9 * res))
-    throw Error("GlobalElevationMap::extract: window resolution " + num(grid.resolution_m) +
-                " m differs from the map's " + num(res) + " m (or the size " + std::to_string(grid.size) +
+    throw Error("GlobalElevationMap::extract: window resolution " + formatNumber(grid.resolution_m) +
+                " m differs from the map's " + formatNumber(res) + " m (or the size " + std::to_string(grid.size) +
                 " is negative)");
   if (!grid.origin_O.allFinite() || std::abs(grid.origin_O.x() / res) >= kMaxCellIndex ||
       std::abs(grid.origin_O.y() / res) >= kMaxCellIndex)

@@ -16,14 +16,8 @@ constexpr int kMaxCells = 4096;        // per side (4096^2 cells of 12 bytes: 20
 constexpr double kMaxCellIndex = 1073741824.0;  // 2^30: global cell indices stay far from int overflow
 constexpr double kMaxBaseZ = 1e6;
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 void require(bool ok, const std::string& key, const std::string& what, double value) {
-  if (!ok) throw Error("LocalElevationMap: " + key + " " + what + ", got " + num(value));
+  if (!ok) throw Error("LocalElevationMap: " + key + " " + what + ", got " + formatNumber(value));
 }
 
 // Origin cell on one axis for a robot at p: the window cell holding p, by the grid's own arithmetic
@@ -81,7 +75,7 @@ LocalElevationMap::LocalElevationMap(const Params& params) : params_(params) {
 void LocalElevationMap::moveTo(const Vec2& p_O) {
   const double res = params_.resolution_m;
   if (!p_O.allFinite() || std::abs(p_O.x() / res) >= kMaxCellIndex || std::abs(p_O.y() / res) >= kMaxCellIndex)
-    throw Error("LocalElevationMap::moveTo: position (" + num(p_O.x()) + ", " + num(p_O.y()) +
+    throw Error("LocalElevationMap::moveTo: position (" + formatNumber(p_O.x()) + ", " + formatNumber(p_O.y()) +
                 ") is not finite or too far from the odometry origin");
   const Vec2i next(originFor(p_O.x(), res, n_), originFor(p_O.y(), res, n_));
   const std::int64_t dx = static_cast<std::int64_t>(next.x()) - origin_cell_.x();
@@ -109,7 +103,7 @@ IntegrationStats LocalElevationMap::integrate(const pcl::PointCloud<pcl::PointXY
                                               double base_z_O) {
   if (!T_O_S.matrix().allFinite()) throw Error("LocalElevationMap::integrate: T_O_S is not finite");
   if (!std::isfinite(base_z_O) || std::abs(base_z_O) > kMaxBaseZ)
-    throw Error("LocalElevationMap::integrate: base_z_O must be finite and within +-1e6 m, got " + num(base_z_O));
+    throw Error("LocalElevationMap::integrate: base_z_O must be finite and within +-1e6 m, got " + formatNumber(base_z_O));
 
   IntegrationStats stats;
   stats.points_in = cloud_S.size();

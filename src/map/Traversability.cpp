@@ -16,12 +16,6 @@ constexpr int kMaxRadiusCells = 10;
 constexpr int kMaxWindowCells = 1 << 14;
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 // atan(t) for t >= 0 to within 1e-5 rad (Abramowitz & Stegun 4.4.49 on [0, 1], reflected above 1). libm's
 // atanf was a third of the whole update.
 inline double atanUnit(double x) {
@@ -45,7 +39,7 @@ struct CellFeatures {
 void requireFinite(const char* name, double v, bool positive) {
   if (!std::isfinite(v) || (positive ? v <= 0.0 : v < 0.0))
     refuse(std::string(name) + (positive ? " must be finite and > 0" : " must be finite and >= 0") + ", got " +
-           num(v));
+           formatNumber(v));
 }
 
 }  // namespace
@@ -63,19 +57,19 @@ Traversability::Traversability(const Params& p) : params_(p) {
   requireFinite("roughness_weight", p.roughness_weight, false);
   if (p.slope_weight + p.roughness_weight <= 0.0)
     refuse("slope_weight + roughness_weight must be > 0 (the score would be constant), got " +
-           num(p.slope_weight) + " + " + num(p.roughness_weight));
+           formatNumber(p.slope_weight) + " + " + formatNumber(p.roughness_weight));
   requireFinite("slope_crit_rad", p.slope_crit_rad, true);
-  if (p.slope_crit_rad > M_PI / 2) refuse("slope_crit_rad must be <= pi/2, got " + num(p.slope_crit_rad));
+  if (p.slope_crit_rad > M_PI / 2) refuse("slope_crit_rad must be <= pi/2, got " + formatNumber(p.slope_crit_rad));
   requireFinite("roughness_crit_m", p.roughness_crit_m, true);
   if (!std::isfinite(p.score_threshold) || p.score_threshold > p.slope_weight + p.roughness_weight)
     refuse("score_threshold must be finite and <= slope_weight + roughness_weight (the best score, " +
-           num(p.slope_weight + p.roughness_weight) + "), got " + num(p.score_threshold));
+           formatNumber(p.slope_weight + p.roughness_weight) + "), got " + formatNumber(p.score_threshold));
   requireFinite("step_max_m", p.step_max_m, true);
   if (std::isnan(p.fit_exclude_above_m) || p.fit_exclude_above_m < 0.0)
     refuse("fit_exclude_above_m must be >= 0 (0: automatic, infinity: plain fit only), got " +
-           num(p.fit_exclude_above_m));
+           formatNumber(p.fit_exclude_above_m));
   if (std::isnan(p.max_variance_m2) || p.max_variance_m2 <= 0.0)
-    refuse("max_variance_m2 must be > 0 (infinity: no gate), got " + num(p.max_variance_m2));
+    refuse("max_variance_m2 must be > 0 (infinity: no gate), got " + formatNumber(p.max_variance_m2));
 }
 
 void Traversability::resize(std::size_t cells, int size) {
@@ -103,7 +97,7 @@ void Traversability::update(const WindowGrid& grid, const std::vector<float>& he
     refuse("window size must be in [1, " + std::to_string(kMaxWindowCells) + "] cells, got " +
            std::to_string(grid.size));
   if (!std::isfinite(grid.resolution_m) || grid.resolution_m <= 0.0)
-    refuse("window resolution_m must be finite and positive, got " + num(grid.resolution_m));
+    refuse("window resolution_m must be finite and positive, got " + formatNumber(grid.resolution_m));
   const std::size_t cells = grid.cellCount();
   if (heights_m.size() != cells)
     refuse("heights has " + std::to_string(heights_m.size()) + " cells, the window " + std::to_string(cells));

@@ -19,12 +19,6 @@ int floorModInt(std::int64_t a, int n) {
   const std::int64_t r = a % n;
   return static_cast<int>(r < 0 ? r + n : r);
 }
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 }  // namespace
 
 bool GridEdgeValidator::isValid(const map::OccupancyGrid& map, const Vec2& a_O, const Vec2& b_O) const {
@@ -34,7 +28,7 @@ bool GridEdgeValidator::isValid(const map::OccupancyGrid& map, const Vec2& a_O, 
 namespace {
 const Roadmap::Params& validated(const Roadmap::Params& params) {
   if (!std::isfinite(params.sample_interval_m) || params.sample_interval_m <= 0.0)
-    throw Error("Roadmap: sample_interval_m must be finite and > 0, got " + num(params.sample_interval_m));
+    throw Error("Roadmap: sample_interval_m must be finite and > 0, got " + formatNumber(params.sample_interval_m));
   return params;
 }
 }  // namespace
@@ -256,11 +250,11 @@ void Roadmap::refreshFlags(const map::OccupancyGrid& map, const frontier::Fronti
       vertices_[index].v.last_seen_frame = frame;
     }
   if (frontiers == nullptr || frontiers->flags.size() != map.grid.cellCount()) return;
-  const int k = k_, h = k_ / 2, n = map.grid.size;
+  const int k = k_, n = map.grid.size;
   for (std::uint32_t cell : frontiers->cluster_cells) {
     const std::int64_t gx = origin_.x() + static_cast<std::int64_t>(cell % n);
     const std::int64_t gy = origin_.y() + static_cast<std::int64_t>(cell / n);
-    const Bin* bin = findBin({static_cast<std::int32_t>(floorDiv(gx + h, k)), static_cast<std::int32_t>(floorDiv(gy + h, k))});
+    const Bin* bin = findBin({binOfCell(gx, k), binOfCell(gy, k)});
     if (bin == nullptr || bin->vertices.empty()) continue;
     std::uint32_t best = bin->vertices.front();
     std::int64_t best_d2 = -1;
@@ -284,10 +278,10 @@ const RoadmapUpdate& Roadmap::update(const map::OccupancyGrid& map, const fronti
   const double kd = params_.sample_interval_m / g.resolution_m;
   const int k = static_cast<int>(std::lround(kd));
   if (k < 1 || std::abs(kd - k) > 1e-6)
-    throw Error("Roadmap: sample_interval_m (" + num(params_.sample_interval_m) +
-                ") must be a whole number of the map's cells (resolution_m " + num(g.resolution_m) + ")");
+    throw Error("Roadmap: sample_interval_m (" + formatNumber(params_.sample_interval_m) +
+                ") must be a whole number of the map's cells (resolution_m " + formatNumber(g.resolution_m) + ")");
   if (k_ != 0 && (k != k_ || g.resolution_m != resolution_m_))
-    throw Error("Roadmap: the map's resolution changed from " + num(resolution_m_) + " to " + num(g.resolution_m) +
+    throw Error("Roadmap: the map's resolution changed from " + formatNumber(resolution_m_) + " to " + formatNumber(g.resolution_m) +
                 " m; reset() the roadmap first");
   k_ = k;
   resolution_m_ = g.resolution_m;
@@ -360,7 +354,7 @@ const RoadmapUpdate& Roadmap::update(const map::OccupancyGrid& map, const fronti
   for (int wy = 0; wy < n; ++wy) {
     const std::int64_t gy = static_cast<std::int64_t>(origin.y()) + wy;
     const std::int64_t py = gy - old_origin.y();
-    const std::int32_t bj = static_cast<std::int32_t>(floorDiv(gy + h, k));
+    const std::int32_t bj = binOfCell(gy, k);
     if (bj < bj0 || bj > bj1) continue;
     for (int wx = 0; wx < n; ++wx) {
       const std::int64_t gx = static_cast<std::int64_t>(origin.x()) + wx;
@@ -368,7 +362,7 @@ const RoadmapUpdate& Roadmap::update(const map::OccupancyGrid& map, const fronti
       const std::uint8_t now = standing_[g.index(wx, wy)];
       const bool seen = prev_size_ > 0 && px >= 0 && py >= 0 && px < prev_size_ && py < prev_size_;
       if (seen && prev_free_[static_cast<std::size_t>(py) * prev_size_ + px] == now) continue;
-      const std::int32_t bi = static_cast<std::int32_t>(floorDiv(gx + h, k));
+      const std::int32_t bi = binOfCell(gx, k);
       if (bi < bi0 || bi > bi1) continue;
       dirty_[&binAt({bi, bj}) - bins_.data()] = 1;
     }

@@ -18,6 +18,13 @@ struct BinKey {
   bool operator!=(const BinKey& o) const { return !(*this == o); }
 };
 
+// The lattice bin, on one axis, that holds global cell index `cell` for k cells per interval: floor((cell + k / 2)
+// / k) (see Roadmap's class comment).
+inline std::int32_t binOfCell(std::int64_t cell, int k) {
+  const std::int64_t a = cell + k / 2;
+  return static_cast<std::int32_t>(a >= 0 ? a / k : -((-a + k - 1) / k));
+}
+
 // One live roadmap vertex. uid is unique over the run (never reused), so the layers above can refer to a
 // live vertex across frames; it stays the same for as long as the vertex keeps its cell.
 struct RoadmapVertex {

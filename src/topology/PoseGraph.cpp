@@ -78,20 +78,14 @@ class RelativePoseCost : public ceres::SizedCostFunction<3, 3, 3> {
 // wrapAngle() for angles outside [-pi, pi) only: a yaw already in range is kept bit for bit.
 double normalizedYaw(double yaw) { return yaw >= -M_PI && yaw < M_PI ? yaw : wrapAngle(yaw); }
 
-std::string str(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
-
 void requirePositive(double value, const std::string& key) {
   if (!(value > 0.0) || !std::isfinite(value))
-    throw Error("PoseGraph: " + key + " must be finite and > 0, got " + str(value));
+    throw Error("PoseGraph: " + key + " must be finite and > 0, got " + formatNumber(value));
 }
 
 void requireFinite(const Pose2& pose, const std::string& what) {
   if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw))
-    throw Error(what + " is not finite (" + str(pose.x) + ", " + str(pose.y) + ", " + str(pose.yaw) + ")");
+    throw Error(what + " is not finite (" + formatNumber(pose.x) + ", " + formatNumber(pose.y) + ", " + formatNumber(pose.yaw) + ")");
 }
 
 // Ceres' loss scales are in residual units; its Huber/Cauchy take `a` with rho(s) bending at s = a^2.
@@ -120,7 +114,7 @@ PoseGraph::PoseGraph(const Params& params) : params_(params) {
   if (params.loss_annealing_stages < 1)
     throw Error("PoseGraph: loss_annealing_stages must be >= 1, got " + std::to_string(params.loss_annealing_stages));
   if (!(params.loss_annealing_factor > 1.0) || !std::isfinite(params.loss_annealing_factor))
-    throw Error("PoseGraph: loss_annealing_factor must be finite and > 1, got " + str(params.loss_annealing_factor));
+    throw Error("PoseGraph: loss_annealing_factor must be finite and > 1, got " + formatNumber(params.loss_annealing_factor));
   if (params.max_iterations < 1)
     throw Error("PoseGraph: max_iterations must be >= 1, got " + std::to_string(params.max_iterations));
   requirePositive(params.function_tolerance, "function_tolerance");

@@ -10,17 +10,11 @@ namespace hitmap::topology {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 const Topology::Params& validated(const Topology::Params& p) {
   if (!std::isfinite(p.submap_interval_m) || p.submap_interval_m <= 0.0)
-    throw Error("Topology: submap_interval_m must be finite and > 0, got " + num(p.submap_interval_m));
+    throw Error("Topology: submap_interval_m must be finite and > 0, got " + formatNumber(p.submap_interval_m));
   if (!std::isfinite(p.rejected_loop_sigma_scale) || p.rejected_loop_sigma_scale <= 0.0)
-    throw Error("Topology: rejected_loop_sigma_scale must be finite and > 0, got " + num(p.rejected_loop_sigma_scale));
+    throw Error("Topology: rejected_loop_sigma_scale must be finite and > 0, got " + formatNumber(p.rejected_loop_sigma_scale));
   return p;
 }
 
@@ -39,10 +33,6 @@ bool Topology::advance(const Pose2& T_O_B, std::uint32_t frame, int cells_per_in
   const int id = static_cast<int>(submaps_.size());
   const std::int64_t cx = static_cast<std::int64_t>(std::floor(T_O_B.x / resolution_m));
   const std::int64_t cy = static_cast<std::int64_t>(std::floor(T_O_B.y / resolution_m));
-  auto binOf = [&](std::int64_t c) {
-    const std::int64_t k = cells_per_interval, h = k / 2, a = c + h;
-    return static_cast<std::int32_t>(a >= 0 ? a / k : -((-a + k - 1) / k));
-  };
   adjacency_.resize(id + 1);
   links_of_.resize(id + 1);
   cleared_.resize(id + 1);
@@ -55,7 +45,7 @@ bool Topology::advance(const Pose2& T_O_B, std::uint32_t frame, int cells_per_in
     graph_.addAnchor(T_O_B);
   }
   submaps_.push_back(std::make_shared<Submap>(id, T_O_B, cells_per_interval, resolution_m,
-                                              roadmap::BinKey{binOf(cx), binOf(cy)}, frame));
+                                              roadmap::BinKey{roadmap::binOfCell(cx, cells_per_interval), roadmap::binOfCell(cy, cells_per_interval)}, frame));
   travelled_m_ = 0.0;
   return true;
 }
