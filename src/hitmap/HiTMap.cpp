@@ -69,8 +69,7 @@ const HiTMapFrame& HiTMap::update(const pcl::PointCloud<pcl::PointXYZ>& cloud_S,
 
   frame_.live_vertices = roadmap_.vertexCount();
   frame_.live_edges = roadmap_.edgeCount();
-  for (std::size_t s = 0; s < topology_.submapCount(); ++s)
-    frame_.frozen_vertices += topology_.submap(static_cast<int>(s))->vertexCount();
+  frame_.frozen_vertices = topology_.frozenVertexCount();
   frame_.total_ms = total.elapsedMs();
   return frame_;
 }

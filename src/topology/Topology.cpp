@@ -79,7 +79,9 @@ void Topology::freeze(const roadmap::RoadmapUpdate& update) {
 
   // Leaving uid -> its frozen index, sorted by uid (the roadmap hands them out in any order).
   frozen_now_.clear();
+  const std::size_t before = current.vertexCount();
   for (const roadmap::RoadmapVertex& v : update.leaving_vertices) frozen_now_.emplace_back(v.uid, current.addVertex(v));
+  frozen_vertex_count_ += current.vertexCount() - before;
   std::sort(frozen_now_.begin(), frozen_now_.end());
   auto frozenIndex = [&](std::uint32_t uid, std::uint32_t& index) {
     auto it = std::lower_bound(frozen_now_.begin(), frozen_now_.end(), std::make_pair(uid, 0u));

@@ -98,6 +98,7 @@ class Topology {
 
   int currentId() const { return static_cast<int>(submaps_.size()) - 1; }
   std::size_t submapCount() const { return submaps_.size(); }
+  std::size_t frozenVertexCount() const { return frozen_vertex_count_; }  // over all submaps
   std::shared_ptr<const Submap> submap(int id) const;
   const std::vector<SubmapEdge>& edges() const { return edges_; }
   // Submaps joined to id by a topology edge.
@@ -156,6 +157,7 @@ class Topology {
   Pose2 last_pose_;
   bool has_pose_ = false;
   double travelled_m_ = 0.0;  // since the current submap started
+  std::size_t frozen_vertex_count_ = 0;
   // Scratch of freeze(): (leaving uid, its index in the current submap), sorted by uid.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> frozen_now_;
 };

@@ -119,6 +119,7 @@ TEST(Topology, FreezeKeepsEdgesInsideTheSubmapPendingToLiveVerticesAndCrossingWh
   a.leaving_edges = {{1, 2, 0.3f}, {2, 3, 0.3f}, {1, 4, 0.3f}};
   t.freeze(a);
   EXPECT_EQ(t.submap(0)->vertexCount(), 2u);
+  EXPECT_EQ(t.frozenVertexCount(), 2u);
   EXPECT_EQ(t.submap(0)->edgeCount(), 1u);
   EXPECT_EQ(t.pendingEdges().size(), 2u);
   // Vertex 4 vanishes while live; a new submap starts; then 3 leaves into submap 1.
@@ -132,6 +133,7 @@ TEST(Topology, FreezeKeepsEdgesInsideTheSubmapPendingToLiveVerticesAndCrossingWh
   c.leaving_vertices = {vertex(3, 6, 0)};
   t.freeze(c);
   EXPECT_TRUE(t.pendingEdges().empty());
+  EXPECT_EQ(t.frozenVertexCount(), 3u);
   ASSERT_EQ(t.links().size(), 1u);
   EXPECT_EQ(t.crossEdgeCount(), 1u);
   const auto& link = t.links().front();
