@@ -59,6 +59,8 @@ hitmap_add_module(state_spaces DIR state_spaces DEPS common io map frontier road
                   LIBS hitmap_ext_ompl fcl)
 # Exploration planners and the shared local controller (DESIGN 5.7).
 hitmap_add_module(planners DIR planners DEPS common io map frontier roadmap topology hitmap state_spaces)
+hitmap_add_module(navigation DIR experiments/navigation
+                  DEPS common io world sim map frontier roadmap topology hitmap state_spaces planners)
 
 # --- Executables, tests, benchmarks ---------------------------------------------------------------------
 add_subdirectory(experiments)

@@ -2,7 +2,7 @@
 """Refuses #include lines that cross the module layering of cmake/layers.txt (DESIGN.md section 2).
 
 A file in module M may include "hitmap/X/..." only when X is M or is listed as allowed for M. The
-modules' folders are src/<module>/ and, at the top level, state_spaces/ and planners/. Exit 1 with one
+modules' folders are src/<module>/ and, at the top level, state_spaces/, planners/ and experiments/navigation/. Exit 1 with one
 line per violation (file:line: what), 0 when clean.
 """
 import pathlib
@@ -19,6 +19,7 @@ def main(root: pathlib.Path) -> int:
     folders = {name: root / "src" / name for name in allowed}
     folders["state_spaces"] = root / "state_spaces"
     folders["planners"] = root / "planners"
+    folders["navigation"] = root / "experiments" / "navigation"
 
     include = re.compile(r'^\s*#\s*include\s*[<"]hitmap/([a-z_]+)/')
     problems = []

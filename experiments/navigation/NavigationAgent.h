@@ -1,0 +1,52 @@
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "hitmap/hitmap/HiTMap.h"
+#include "hitmap/planners/ExplorationPlanner.h"
+#include "hitmap/planners/controller/PurePursuitController.h"
+#include "hitmap/sim/Episode.h"
+
+namespace hitmap::navigation {
+
+// The robot's software for an episode (DESIGN 3): HiTMap's representation, an exploration planner and the
+// shared controller behind sim::Agent. Each frame: update the map, ask the planner, follow its waypoints;
+// with no plan, turn on the spot to look around.
+//
+// Lives above planners and sim (module `navigation`, cmake/layers.txt): it is the one place where the robot's
+// side meets the simulator's interface.
+class NavigationAgent : public sim::Agent {
+ public:
+  struct Params {
+    HiTMap::Params map;
+    // The arc check is optimistic about unknown cells (never about obstacles): the sensor's blind zone around
+    // the robot is unknown, and the planner's waypoints lie on known free vertices anyway.
+    planners::PurePursuitController::Params controller = [] {
+      planners::PurePursuitController::Params c;
+      c.optimistic = true;
+      return c;
+    }();
+    double look_around_rps = 0.9;  // turn rate when the planner has nothing
+  };
+
+  NavigationAgent(const Params& params, std::unique_ptr<planners::ExplorationPlanner> planner);
+
+  sim::AgentCommand step(const sim::AgentInput& input) override;
+  int currentSubmap() const override { return map_->currentSubmap(); }
+  bool startedSubmap() const override { return map_->lastFrame().new_submap; }
+
+  HiTMap& map() { return *map_; }
+  const planners::Plan& lastPlan() const { return plan_; }
+  double planningMs() const { return planning_ms_; }  // the last step's planner time
+
+ private:
+  Params params_;
+  std::unique_ptr<HiTMap> map_;
+  std::unique_ptr<planners::ExplorationPlanner> planner_;
+  planners::PurePursuitController controller_;
+  planners::Plan plan_;
+  double planning_ms_ = 0.0;
+};
+
+}  // namespace hitmap::navigation
