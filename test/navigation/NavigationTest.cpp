@@ -20,6 +20,8 @@ NavigationAgent::Params simConfig() {
   p.map.roadmap.sample_interval_m = 0.3;
   p.map.topology.submap_interval_m = 5.0;
   p.map.local_area.hops = 1000;  // the whole topology (see HiTMapPlanner)
+  // Obstacles are inflated from cell centres: half a cell more keeps the 0.2 m disc off their edges.
+  p.map.mapper.inflation.robot_radius_m = 0.2 + 0.05 + 0.02;
   return p;
 }
 
