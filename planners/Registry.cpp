@@ -5,13 +5,39 @@
 
 namespace hitmap::planners {
 
-std::vector<std::string> plannerNames() { return {"hitmap"}; }
+namespace {
 
-std::unique_ptr<ExplorationPlanner> makePlanner(const std::string& name) {
-  if (name == "hitmap") return std::make_unique<HiTMapPlanner>(HiTMapPlanner::Params{});
+struct Entry {
+  const char* name;
+  std::unique_ptr<PlannerFactory> (*factory)();
+};
+
+template <class P>
+std::unique_ptr<PlannerFactory> factoryOf() {
+  return std::make_unique<ParamsFactory<P>>();
+}
+
+// The one list of planners. Add a line here for a new planner (README "Adding a planner").
+const Entry kPlanners[] = {
+    {"hitmap", &factoryOf<HiTMapPlanner>},
+};
+
+}  // namespace
+
+std::vector<std::string> plannerNames() {
+  std::vector<std::string> names;
+  for (const Entry& e : kPlanners) names.emplace_back(e.name);
+  return names;
+}
+
+std::unique_ptr<PlannerFactory> plannerFactory(const std::string& name) {
+  for (const Entry& e : kPlanners)
+    if (name == e.name) return e.factory();
   std::string known;
   for (const auto& n : plannerNames()) known += (known.empty() ? "" : ", ") + n;
   throw Error("unknown planner '" + name + "' (known: " + known + ")");
 }
+
+std::unique_ptr<ExplorationPlanner> makePlanner(const std::string& name) { return plannerFactory(name)->make(); }
 
 }  // namespace hitmap::planners

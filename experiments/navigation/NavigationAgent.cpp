@@ -1,5 +1,8 @@
 #include "hitmap/navigation/NavigationAgent.h"
 
+#include <cstdio>
+#include <cstdlib>
+
 #include "hitmap/common/Error.h"
 #include "hitmap/common/Timer.h"
 
@@ -21,18 +24,38 @@ sim::AgentCommand NavigationAgent::step(const sim::AgentInput& in) {
   const Timer t;
   planners::PlannerInput pin;
   pin.frame = in.frame;
+  pin.time_s = in.time_s;
   pin.T_O_B = in.T_O_B;
   pin.goal_O = in.goal_O;
+  pin.cloud_S = in.cloud_S;
+  pin.T_O_S = in.T_O_S;
+  pin.base_z_O = in.base_z_O;
   pin.map = map_.get();
+  pin.last_control = feedback_;
   plan_ = planner_->step(pin);
   planning_ms_ = t.elapsedMs();
 
   sim::AgentCommand cmd;
+  control_ = planners::PurePursuitController::Status::NoPath;
+  feedback_ = planners::ControlFeedback{};
   if (plan_.waypoints_O.empty()) {
     cmd.w_rps = params_.look_around_rps;
     return cmd;
   }
   const auto c = controller_.compute(in.T_O_B, plan_.waypoints_O, map_->occupancy());
+  control_ = c.status;
+  using S = planners::PurePursuitController::Status;
+  feedback_.status = c.status == S::Following ? planners::ControlFeedback::Status::Following
+                     : c.status == S::Reached ? planners::ControlFeedback::Status::Reached
+                     : c.status == S::Blocked ? planners::ControlFeedback::Status::Blocked
+                                              : planners::ControlFeedback::Status::None;
+  feedback_.cut = c.cut;
+  feedback_.cut_at_O = c.cut_at_O;
+  if (std::getenv("HITMAP_NAV_TRACE")) {
+    std::fprintf(stderr, "frame %u pose %.2f %.2f %.2f mode %s wp %zu end %.2f %.2f ctl %d v %.2f w %.2f\n", in.frame,
+                 in.T_O_B.x, in.T_O_B.y, in.T_O_B.yaw, plan_.mode.c_str(), plan_.waypoints_O.size(),
+                 plan_.waypoints_O.back().x(), plan_.waypoints_O.back().y(), static_cast<int>(c.status), c.v_mps, c.w_rps);
+  }
   cmd.v_mps = c.v_mps;
   cmd.w_rps = c.w_rps;
   return cmd;

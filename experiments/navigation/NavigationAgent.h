@@ -19,14 +19,14 @@ namespace hitmap::navigation {
 class NavigationAgent : public sim::Agent {
  public:
   struct Params {
-    HiTMap::Params map;
-    // The arc check is optimistic about unknown cells (never about obstacles): the sensor's blind zone around
-    // the robot is unknown, and the planner's waypoints lie on known free vertices anyway.
-    planners::PurePursuitController::Params controller = [] {
-      planners::PurePursuitController::Params c;
-      c.optimistic = true;
-      return c;
+    // The robot assumes the ground it starts on (the camera's blind zone, 0.4 m) known, so that the cautious
+    // controller (its disc never over unknown cells) can move off the start.
+    HiTMap::Params map = [] {
+      HiTMap::Params m;
+      m.mapper.initial_ground_radius_m = 0.5;
+      return m;
     }();
+    planners::PurePursuitController::Params controller;
     double look_around_rps = 0.9;  // turn rate when the planner has nothing
   };
 
@@ -39,6 +39,7 @@ class NavigationAgent : public sim::Agent {
   HiTMap& map() { return *map_; }
   const planners::Plan& lastPlan() const { return plan_; }
   double planningMs() const { return planning_ms_; }  // the last step's planner time
+  planners::PurePursuitController::Status lastControl() const { return control_; }
 
  private:
   Params params_;
@@ -47,6 +48,8 @@ class NavigationAgent : public sim::Agent {
   planners::PurePursuitController controller_;
   planners::Plan plan_;
   double planning_ms_ = 0.0;
+  planners::PurePursuitController::Status control_ = planners::PurePursuitController::Status::NoPath;
+  planners::ControlFeedback feedback_;
 };
 
 }  // namespace hitmap::navigation

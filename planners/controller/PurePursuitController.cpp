@@ -39,6 +39,8 @@ PurePursuitController::PurePursuitController(const Params& p) : params_(p) {
   requirePositive(p.slow_down_s, "slow_down_s");
   requirePositive(p.horizon_s, "horizon_s");
   requirePositive(p.check_step_m, "check_step_m");
+  if (!(p.near_radius_m >= 0.0) || !std::isfinite(p.near_radius_m))
+    throw Error("PurePursuitController: near_radius_m must be finite and >= 0");
   if (!(p.start_free_radius_m >= 0.0) || !std::isfinite(p.start_free_radius_m))
     throw Error("PurePursuitController: start_free_radius_m must be finite and >= 0");
 }
@@ -49,20 +51,50 @@ bool PurePursuitController::arcIsFree(const Pose2& T_O_B, double v, double w, do
   const int steps = std::max(1, static_cast<int>(std::ceil(length / params_.check_step_m)));
   // A robot that stopped inside the inflated margin may move out of it: its first start_free_radius_m are not
   // checked then. A robot on free space gets every point checked.
-  const bool escaping = !map.isFree(T_O_B.translation(), params_.optimistic);
+  const bool escaping = !map.isFree(T_O_B.translation(), map::FreeMask::Strict);
   for (int i = 1; i <= steps; ++i) {
     const Pose2 p = driveArc(T_O_B, v, w, duration_s * i / steps);
-    if (escaping && (p.translation() - T_O_B.translation()).norm() <= params_.start_free_radius_m) continue;
-    if (!map.isFree(p.translation(), params_.optimistic)) return false;
+    const double from_start = (p.translation() - T_O_B.translation()).norm();
+    if (escaping && from_start <= params_.start_free_radius_m) continue;
+    const bool near = !params_.cautious || from_start <= params_.near_radius_m;
+    if (!map.isFree(p.translation(), near ? map::FreeMask::Strict : map::FreeMask::Cautious)) return false;
   }
   return true;
 }
 
-PurePursuitController::Command PurePursuitController::compute(const Pose2& T_O_B, const std::vector<Vec2>& path,
+std::vector<Vec2> PurePursuitController::cutAtUnknown(const Vec2& robot, const std::vector<Vec2>& path,
+                                                      const map::OccupancyGrid& map, bool* cut) const {
+  if (cut) *cut = false;
+  if (!params_.cautious || path.size() < 2) return path;
+  const double step = 0.5 * map.grid.resolution_m;
+  std::vector<Vec2> out{path.front()};
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const Vec2 a = path[i], d = path[i + 1] - path[i];
+    const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / step)));
+    Vec2 last_ok = a;
+    for (int k = 1; k <= n; ++k) {
+      const Vec2 p = a + d * (static_cast<double>(k) / n);
+      int ix = 0, iy = 0;
+      const bool judged = (p - robot).norm() > params_.near_radius_m && map.grid.cellOf(p, ix, iy);
+      if (judged && !map.isFree(p, map::FreeMask::Cautious)) {
+        if (last_ok != out.back()) out.push_back(last_ok);
+        if (cut) *cut = true;
+        return out;
+      }
+      last_ok = p;
+    }
+    out.push_back(path[i + 1]);
+  }
+  return out;
+}
+
+PurePursuitController::Command PurePursuitController::compute(const Pose2& T_O_B, const std::vector<Vec2>& full_path,
                                                               const map::OccupancyGrid& map) const {
   Command c;
-  if (path.empty()) return c;  // NoPath
+  if (full_path.empty()) return c;  // NoPath
   const Vec2 robot = T_O_B.translation();
+  const std::vector<Vec2> path = cutAtUnknown(robot, full_path, map, &c.cut);
+  if (c.cut) c.cut_at_O = path.back();
   const double to_goal = (path.back() - robot).norm();
   if (to_goal <= params_.goal_tolerance_m) {
     c.status = Status::Reached;
@@ -83,49 +115,58 @@ PurePursuitController::Command PurePursuitController::compute(const Pose2& T_O_B
       seg_t = t;
     }
   }
-  Vec2 target = path.back();
-  for (std::size_t i = seg; i + 1 < path.size(); ++i) {
-    const Vec2 a = i == seg ? Vec2(path[i] + seg_t * (path[i + 1] - path[i])) : path[i];
-    const Vec2 b = path[i + 1];
-    if ((b - robot).norm() < params_.lookahead_m) continue;
-    // The point of a-b at lookahead distance from the robot (b is beyond it; a may be too).
-    if ((a - robot).norm() >= params_.lookahead_m) {
-      target = a;
-      break;
+  // The point of the path at `lookahead` from the robot, from the nearest point on (else the path's end).
+  auto pointAhead = [&](double lookahead) {
+    for (std::size_t i = seg; i + 1 < path.size(); ++i) {
+      const Vec2 a = i == seg ? Vec2(path[i] + seg_t * (path[i + 1] - path[i])) : path[i];
+      const Vec2 b = path[i + 1];
+      if ((b - robot).norm() < lookahead) continue;
+      // The point of a-b at lookahead distance from the robot (b is beyond it; a may be too).
+      if ((a - robot).norm() >= lookahead) return a;
+      const Vec2 d = b - a;
+      const Vec2 f = a - robot;
+      const double qa = d.squaredNorm(), qb = 2.0 * f.dot(d), qc = f.squaredNorm() - lookahead * lookahead;
+      const double t = (-qb + std::sqrt(std::max(0.0, qb * qb - 4.0 * qa * qc))) / (2.0 * qa);
+      return Vec2(a + std::clamp(t, 0.0, 1.0) * d);
     }
-    const Vec2 d = b - a;
-    const Vec2 f = a - robot;
-    const double qa = d.squaredNorm(), qb = 2.0 * f.dot(d), qc = f.squaredNorm() - params_.lookahead_m * params_.lookahead_m;
-    const double t = (-qb + std::sqrt(std::max(0.0, qb * qb - 4.0 * qa * qc))) / (2.0 * qa);
-    target = a + std::clamp(t, 0.0, 1.0) * d;
-    break;
-  }
+    return path.back();
+  };
 
-  const Vec2 p_B = T_O_B.inverse() * target;
-  const double alpha = std::atan2(p_B.y(), p_B.x());
   const double w_max = params_.max_angular_rps;
+  double alpha = 0.0;
   auto turnOnTheSpot = [&](Status status) {
     c.v_mps = 0.0;
     c.w_rps = std::clamp(params_.turn_gain * alpha, -w_max, w_max);
     c.status = status;
     return c;
   };
-  if (std::abs(alpha) > params_.rotate_in_place_rad) return turnOnTheSpot(Status::Following);
+  for (const double fraction : {1.0, 0.5, 0.25}) {
+    const Vec2 p_B = T_O_B.inverse() * pointAhead(params_.lookahead_m * fraction);
+    const double a = std::atan2(p_B.y(), p_B.x());
+    if (std::abs(a) > params_.rotate_in_place_rad) {
+      if (fraction >= 1.0) {
+        alpha = a;
+        return turnOnTheSpot(Status::Following);
+      }
+      continue;  // a nearer point far off the heading: not a way round the corner
+    }
+    alpha = a;
 
-  const double d2 = p_B.squaredNorm();
-  const double curvature = d2 > 1e-12 ? 2.0 * p_B.y() / d2 : 0.0;
-  double v = std::min(params_.max_linear_mps, to_goal / params_.slow_down_s);
-  double w = v * curvature;
-  if (std::abs(w) > w_max) {
-    w = std::copysign(w_max, w);
-    v = std::abs(curvature) > 1e-12 ? std::abs(w / curvature) : v;
-  }
-  for (int attempt = 0; attempt < 4; ++attempt, v *= 0.5, w *= 0.5) {
-    if (arcIsFree(T_O_B, v, w, params_.horizon_s, map)) {
-      c.v_mps = v;
-      c.w_rps = w;
-      c.status = Status::Following;
-      return c;
+    const double d2 = p_B.squaredNorm();
+    const double curvature = d2 > 1e-12 ? 2.0 * p_B.y() / d2 : 0.0;
+    double v = std::min(params_.max_linear_mps, to_goal / params_.slow_down_s);
+    double w = v * curvature;
+    if (std::abs(w) > w_max) {
+      w = std::copysign(w_max, w);
+      v = std::abs(curvature) > 1e-12 ? std::abs(w / curvature) : v;
+    }
+    for (int attempt = 0; attempt < 4; ++attempt, v *= 0.5, w *= 0.5) {
+      if (arcIsFree(T_O_B, v, w, params_.horizon_s, map)) {
+        c.v_mps = v;
+        c.w_rps = w;
+        c.status = Status::Following;
+        return c;
+      }
     }
   }
   return turnOnTheSpot(Status::Blocked);

@@ -11,17 +11,28 @@ namespace hitmap::planners {
 // The local controller every planner shares (DESIGN 5.7): pure pursuit along a waypoint polyline in the
 // odometry frame O, with the commanded arc checked against the local map before it is sent.
 //
+// Safety against what the map does not show: the path is first cut where, farther than near_radius_m from the
+// robot, it enters a cell inside the window that is not cautious-free (map::FreeMask::Cautious: within the
+// robot radius plus a cell of unknown space, where a drop may hide). A planner may thus plan optimistically
+// through unknown space; the robot drives only as far as the map shows room for its disc. Nearer than
+// near_radius_m the strict mask applies: the camera never sees the cells nearest to it (its minimum range), so
+// unknown cells there are the sensor's blind zone, not unexplored space. Parts of the path outside the window are
+// not cut (the map cannot judge them; the robot never gets there without the window following it).
+//
 // Each call: the lookahead point is the first point of the path, from the point nearest to the robot on, that
 // lies lookahead_m away (else the path's end). With heading error alpha to it, |alpha| > rotate_in_place_rad
 // turns on the spot (w = clamp(turn_gain alpha)); otherwise v = max_linear_mps (slowed to reach the goal
 // within one slow_down_s), w = v * curvature (2 y / d^2 of the point in the body frame), both within the
 // limits (w clamped scales v down to keep the arc). The arc is then checked: the robot's centre at every
-// check_step_m along v * horizon_s must stay on free cells (map::OccupancyGrid::isFree, strict unless
-// optimistic); if it does not, v is halved up to three times, and then the robot turns on the spot towards the
-// point (a disc turning in place cannot collide) and the status says Blocked, for the planner to re-plan.
-// When the robot's own cell is not free (it stopped inside the inflated margin of an obstacle), the arc's
-// first start_free_radius_m are not checked, so that it can move out instead of being stranded; on free space
-// every point is checked.
+// check_step_m along v * horizon_s must stay on free cells (strict within near_radius_m, cautious beyond);
+// if it does not, v is halved up to three times. If no
+// speed is free, the same is tried towards the point at half and a quarter of the lookahead (a path that bends
+// round a door jamb: the far lookahead point cuts the corner). Then the robot turns on the spot towards the
+// nearest of those points (a disc turning in place cannot collide) and the status says Blocked, for the
+// planner to re-plan.
+// When the robot's own cell is not strictly free (it stopped inside the inflated margin of an obstacle), the
+// arc's first start_free_radius_m are not checked, so that it can move out instead of being stranded; on free
+// space every point is checked.
 //
 // Life cycle: stateless apart from Params; compute() once per frame.
 class PurePursuitController {
@@ -37,7 +48,8 @@ class PurePursuitController {
     double horizon_s = 1.0;          // the commanded arc is checked this far ahead
     double check_step_m = 0.05;
     double start_free_radius_m = 0.15;
-    bool optimistic = false;         // unknown cells count as free in the arc check
+    double near_radius_m = 0.5;      // the strict mask applies nearer than this; the cautious one beyond
+    bool cautious = true;            // false: the strict mask everywhere (no cut at unknown space)
   };
 
   enum class Status { Following, Reached, Blocked, NoPath };
@@ -46,6 +58,8 @@ class PurePursuitController {
     double v_mps = 0.0;
     double w_rps = 0.0;
     Status status = Status::NoPath;
+    bool cut = false;  // the path was cut at unknown space (Reached then means: as far as the map allows)
+    Vec2 cut_at_O = Vec2::Zero();
   };
 
   // Throws hitmap::Error naming the first invalid parameter.
@@ -58,6 +72,12 @@ class PurePursuitController {
   // True when the robot's centre stays on free cells along the arc (v, w) for duration_s from T_O_B (see the
   // class comment for a start inside the inflated margin).
   bool arcIsFree(const Pose2& T_O_B, double v_mps, double w_rps, double duration_s, const map::OccupancyGrid& map) const;
+
+  // The path from its start up to where it first enters a cell, inside the window and farther than near_radius_m
+  // from `robot`, that is not cautious-free (the last point kept lies on a cautious-free cell); the whole path when
+  // it never does. Sets *cut when it cut.
+  std::vector<Vec2> cutAtUnknown(const Vec2& robot, const std::vector<Vec2>& path_O, const map::OccupancyGrid& map,
+                                 bool* cut = nullptr) const;
 
  private:
   Params params_;

@@ -14,6 +14,14 @@ HiTMapPlanner::HiTMapPlanner(const Params& p) : params_(p) {
     throw Error("HiTMapPlanner: goal_radius_m and start_radius_m must be > 0");
 }
 
+void bindParams(io::ParamTable& t, const std::string& prefix, HiTMapPlanner::Params& p) {
+  HITMAP_PARAM(t, prefix, p, w_d, "weight of the frontier's distance to the goal (paper 0.8)");
+  HITMAP_PARAM(t, prefix, p, w_l, "weight of the frontier's distance to the last chosen frontier (paper 0.2)");
+  HITMAP_PARAM(t, prefix, p, goal_radius_m, "a reachable node this near the goal makes the goal known (backtrace)");
+  HITMAP_PARAM(t, prefix, p, start_radius_m, "how far the robot's node may be");
+  HITMAP_PARAM(t, prefix, p, min_frontier_distance_m, "frontier nodes nearer to the robot are not candidates");
+}
+
 Plan HiTMapPlanner::step(const PlannerInput& in) {
   Plan plan;
   plan.mode = "none";

@@ -3,6 +3,7 @@
 #include <optional>
 #include <string>
 
+#include "hitmap/io/ParamTable.h"
 #include "hitmap/planners/ExplorationPlanner.h"
 
 namespace hitmap::planners {
@@ -38,5 +39,7 @@ class HiTMapPlanner : public ExplorationPlanner {
   Params params_;
   std::optional<Vec2> last_frontier_;
 };
+
+void bindParams(io::ParamTable& table, const std::string& prefix, HiTMapPlanner::Params& p);
 
 }  // namespace hitmap::planners

@@ -12,6 +12,8 @@ void bindParams(io::ParamTable& table, const std::string& prefix, LocalMapper::P
   map::bindParams(table, io::ParamTable::join(prefix, "traversability"), p.traversability);
   map::bindParams(table, io::ParamTable::join(prefix, "inflation"), p.inflation);
   frontier::bindParams(table, io::ParamTable::join(prefix, "frontiers"), p.frontiers);
+  HITMAP_PARAM(table, prefix, p, initial_ground_radius_m, "unknown cells this near the first pose are assumed ground (0: off)");
+  HITMAP_PARAM(table, prefix, p, initial_ground_sigma_m, "standard deviation of that assumed ground");
 }
 
 void bindParams(io::ParamTable& table, const std::string& prefix, HiTMap::Params& p) {

@@ -1,5 +1,8 @@
 #include "hitmap/hitmap/LocalMapper.h"
 
+#include <cmath>
+
+#include "hitmap/common/Error.h"
 #include "hitmap/common/Timer.h"
 
 namespace hitmap {
@@ -9,7 +12,12 @@ LocalMapper::LocalMapper(const Params& params)
       elevation_(params.elevation),
       traversability_(params.traversability),
       inflation_(params.inflation),
-      detector_(params.frontiers) {}
+      detector_(params.frontiers) {
+  if (!std::isfinite(params.initial_ground_radius_m) || params.initial_ground_radius_m < 0.0)
+    throw Error("LocalMapper: initial_ground_radius_m must be finite and >= 0");
+  if (!std::isfinite(params.initial_ground_sigma_m) || !(params.initial_ground_sigma_m > 0.0))
+    throw Error("LocalMapper: initial_ground_sigma_m must be finite and > 0");
+}
 
 LocalMappingTimes LocalMapper::update(const pcl::PointCloud<pcl::PointXYZ>& cloud_S, const Iso3& T_O_S,
                                       const Pose2& T_O_B, double base_z_O) {
@@ -17,6 +25,10 @@ LocalMappingTimes LocalMapper::update(const pcl::PointCloud<pcl::PointXYZ>& clou
   Timer total, stage;
   elevation_.moveTo(T_O_B.translation());
   last_integration_ = elevation_.integrate(cloud_S, T_O_S, base_z_O);
+  if (first_update_ && params_.initial_ground_radius_m > 0.0)
+    elevation_.assumeGround(T_O_B.translation(), params_.initial_ground_radius_m, base_z_O,
+                            params_.initial_ground_sigma_m * params_.initial_ground_sigma_m);
+  first_update_ = false;
   times.integrate_ms = stage.elapsedMs();
 
   stage.reset();

@@ -35,6 +35,11 @@ class LocalMapper {
     map::Traversability::Params traversability;
     map::Inflation::Params inflation;
     frontier::FrontierDetector::Params frontiers;
+    // At the first update, Unknown cells within this radius of the robot are assumed to be ground at its base
+    // height (LocalElevationMap::assumeGround): the robot stands there, and the camera never sees the cells
+    // nearer than its minimum range. 0: off.
+    double initial_ground_radius_m = 0.0;
+    double initial_ground_sigma_m = 0.02;  // the assumed ground's standard deviation
   };
 
   explicit LocalMapper(const Params& params);
@@ -66,6 +71,7 @@ class LocalMapper {
   std::vector<float> heights_, variances_;
   std::vector<std::uint8_t> vertical_;
   int robot_ix_ = 0, robot_iy_ = 0;
+  bool first_update_ = true;
 };
 
 }  // namespace hitmap

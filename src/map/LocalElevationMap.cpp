@@ -163,6 +163,29 @@ IntegrationStats LocalElevationMap::integrate(const pcl::PointCloud<pcl::PointXY
   return stats;
 }
 
+std::size_t LocalElevationMap::assumeGround(const Vec2& centre_O, double radius_m, double z_O, double variance_m2) {
+  if (!centre_O.allFinite() || !std::isfinite(radius_m) || radius_m < 0.0 || !std::isfinite(z_O) ||
+      !std::isfinite(variance_m2) || !(variance_m2 > 0.0))
+    throw Error("LocalElevationMap::assumeGround: the centre, radius (>= 0), height and variance (> 0) must be finite");
+  const double res = grid_.resolution_m;
+  // The centre may lie outside the window: the disc is clipped to it below.
+  const int cx = static_cast<int>(std::floor((centre_O.x() - grid_.origin_O.x()) / res));
+  const int cy = static_cast<int>(std::floor((centre_O.y() - grid_.origin_O.y()) / res));
+  const int reach = static_cast<int>(std::ceil(radius_m / res)) + 1;
+  std::size_t set = 0;
+  for (int iy = std::max(0, cy - reach); iy <= std::min(n_ - 1, cy + reach); ++iy)
+    for (int ix = std::max(0, cx - reach); ix <= std::min(n_ - 1, cx + reach); ++ix) {
+      if ((grid_.cellCenter(ix, iy) - centre_O).norm() > radius_m) continue;
+      HeightCell& c = cells_[slot(ix, iy)];
+      if (c.count > 0) continue;
+      c.height = static_cast<float>(z_O);
+      c.variance = static_cast<float>(variance_m2);
+      c.count = 1;
+      ++set;
+    }
+  return set;
+}
+
 void LocalElevationMap::clear() {
   std::fill(cells_.begin(), cells_.end(), HeightCell{});
   std::fill(vertical_.begin(), vertical_.end(), 0);

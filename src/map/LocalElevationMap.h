@@ -117,6 +117,12 @@ class LocalElevationMap {
   // beyond +-1e6 m. Allocates nothing.
   IntegrationStats integrate(const pcl::PointCloud<pcl::PointXYZ>& cloud_S, const Iso3& T_O_S, double base_z_O);
 
+  // Sets every Unknown cell whose centre lies within radius_m of centre_O to height z_O with variance_m2 (count 1);
+  // known cells keep their estimate. What a robot may assume of the ground it stands on, as elevation_mapping's
+  // planar initialisation does: the depth camera never sees the cells nearer than its minimum range. Returns the
+  // cells set. Throws hitmap::Error for a non-finite argument, a negative radius or a variance <= 0.
+  std::size_t assumeGround(const Vec2& centre_O, double radius_m, double z_O, double variance_m2);
+
   // Forgets every cell (the geometry stays).
   void clear();
 

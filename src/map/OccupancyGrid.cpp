@@ -113,22 +113,45 @@ bool insideCells(const WindowGrid& g, const CellCoords& c) {
   return std::floor(c.x) >= 0.0 && std::floor(c.y) >= 0.0 && std::floor(c.x) < g.size && std::floor(c.y) < g.size;
 }
 
-const std::uint8_t* maskOf(const OccupancyGrid& map, bool optimistic) {
-  const std::vector<std::uint8_t>& m = optimistic ? map.free_optimistic : map.free;
+const std::uint8_t* maskOf(const OccupancyGrid& map, FreeMask which) {
+  const std::vector<std::uint8_t>& m = map.mask(which);
   return m.size() == map.grid.cellCount() && !m.empty() ? m.data() : nullptr;
 }
 
+FreeMask maskFor(bool optimistic) { return optimistic ? FreeMask::Optimistic : FreeMask::Strict; }
+
 }  // namespace
 
-bool OccupancyGrid::isFree(const Vec2& p_O, bool optimistic) const {
-  const std::uint8_t* mask = maskOf(*this, optimistic);
+const char* freeMaskName(FreeMask m) {
+  switch (m) {
+    case FreeMask::Strict: return "strict";
+    case FreeMask::Optimistic: return "optimistic";
+    case FreeMask::Cautious: return "cautious";
+  }
+  return "unknown";
+}
+
+const std::vector<std::uint8_t>& OccupancyGrid::mask(FreeMask m) const {
+  switch (m) {
+    case FreeMask::Optimistic: return free_optimistic;
+    case FreeMask::Cautious: return free_cautious;
+    case FreeMask::Strict: break;
+  }
+  return free;
+}
+
+bool OccupancyGrid::isFree(const Vec2& p_O, bool optimistic) const { return isFree(p_O, maskFor(optimistic)); }
+
+bool OccupancyGrid::isFree(const Vec2& p_O, FreeMask which) const {
+  const std::uint8_t* mask = maskOf(*this, which);
   int ix = 0, iy = 0;
   if (mask == nullptr || !grid.cellOf(p_O, ix, iy)) return false;
   return mask[grid.index(ix, iy)] != 0;
 }
 
 std::size_t OccupancyGrid::memoryBytes() const {
-  return sizeof(*this) + classes.capacity() * sizeof(CellClass) + free.capacity() + free_optimistic.capacity();
+  return sizeof(*this) + classes.capacity() * sizeof(CellClass) + free.capacity() + free_optimistic.capacity() +
+         free_cautious.capacity();
 }
 
 void checkOccupancyGrid(const OccupancyGrid& map, const std::string& who) {
@@ -183,15 +206,30 @@ void makeOccupancyGrid(const std::vector<CellClass>& classes, const Inflation& i
     obstacles_only.update(grid, classes);
     fillOptimistic(classes, obstacles_only, out.free_optimistic);
   }
+  // Cautious: Unknown cells alone, inflated by one cell more (the known cell next to them may hold the edge).
+  std::vector<CellClass> unknown_only(n);
+  for (std::size_t i = 0; i < n; ++i)
+    unknown_only[i] = classes[i] == CellClass::Unknown ? CellClass::NonTraversable : CellClass::Traversable;
+  Inflation::Params cautious = inflation.params();
+  cautious.unknown_is_obstacle = false;
+  cautious.robot_radius_m += grid.resolution_m;
+  Inflation clear_of_unknown(cautious);
+  clear_of_unknown.update(grid, unknown_only);
+  out.free_cautious.resize(n);
+  for (std::size_t i = 0; i < n; ++i) out.free_cautious[i] = out.free[i] & clear_of_unknown.freeMask()[i];
 }
 
 bool segmentIsFree(const OccupancyGrid& map, const Vec2& a_O, const Vec2& b_O, bool optimistic) {
-  const std::uint8_t* mask = maskOf(map, optimistic);
+  return segmentIsFree(map, a_O, b_O, maskFor(optimistic));
+}
+
+bool segmentIsFree(const OccupancyGrid& map, const Vec2& a_O, const Vec2& b_O, FreeMask which) {
+  const std::uint8_t* mask = maskOf(map, which);
   if (mask == nullptr) return false;
   const WindowGrid& g = map.grid;
   const CellCoords a = toCells(g, a_O), b = toCells(g, b_O);
   if (!insideCells(g, a) || !insideCells(g, b)) return false;
-  if (a.x == b.x && a.y == b.y) return map.isFree(a_O, optimistic);
+  if (a.x == b.x && a.y == b.y) return map.isFree(a_O, which);
   const int s = g.size;
   return walkSupercover(a.x, a.y, b.x, b.y, [mask, s](int ix, int iy, double) {
     if (ix < 0 || iy < 0 || ix >= s || iy >= s) return true;  // touched only within the tolerance of the edge
@@ -202,7 +240,7 @@ bool segmentIsFree(const OccupancyGrid& map, const Vec2& a_O, const Vec2& b_O, b
 bool segmentFreeUntil(const OccupancyGrid& map, const Vec2& a_O, const Vec2& b_O, bool optimistic,
                       double& t_contact) {
   t_contact = 0.0;
-  const std::uint8_t* mask = maskOf(map, optimistic);
+  const std::uint8_t* mask = maskOf(map, maskFor(optimistic));
   const WindowGrid& g = map.grid;
   if (mask == nullptr || !map.isFree(a_O, optimistic)) return false;
   const CellCoords a = toCells(g, a_O), b = toCells(g, b_O);

@@ -19,11 +19,19 @@ namespace hitmap::map {
 // radius from every NonTraversable cell centre (exactly Inflation::freeMask()).
 // free_optimistic[i] == 1: the same, but Unknown cells count as standing room too (planning that is
 // optimistic about unknown space): the cell is not NonTraversable and is clear of NonTraversable cells.
+// free_cautious[i] == 1: free, and farther than the robot radius plus one cell from every Unknown cell centre, so
+// that a disc on the cell covers only known ground, and not the last known cell before unknown ones either. This
+// is the mask to drive on: the cells beyond a drop's edge stay unknown (the edge hides them), and the known cell
+// at the edge may hold the drop (seen from above, a cliff's top is a plateau).
+enum class FreeMask : std::uint8_t { Strict, Optimistic, Cautious };
+const char* freeMaskName(FreeMask m);  // "strict", "optimistic", "cautious"
+
 struct OccupancyGrid {
   WindowGrid grid;
   std::vector<CellClass> classes;
   std::vector<std::uint8_t> free;
   std::vector<std::uint8_t> free_optimistic;
+  std::vector<std::uint8_t> free_cautious;
   double robot_radius_m = 0.0;
   // free was computed with Unknown cells inflated like obstacles (Inflation::Params::unknown_is_obstacle): then
   // a free cell is also farther than robot_radius_m from every Unknown cell centre (free_optimistic still
@@ -32,16 +40,18 @@ struct OccupancyGrid {
 
   // The cell holding p_O is free (free_optimistic when optimistic); false outside the window.
   bool isFree(const Vec2& p_O, bool optimistic = false) const;
+  bool isFree(const Vec2& p_O, FreeMask mask) const;
+  const std::vector<std::uint8_t>& mask(FreeMask m) const;
   std::size_t memoryBytes() const;
 };
 
 // Throws hitmap::Error, its message starting with `who`, unless map is usable: a window of size > 0 with a finite,
-// positive resolution, and classes, free and free_optimistic of grid.cellCount() cells each.
+// positive resolution, and classes, free, free_optimistic and free_cautious of grid.cellCount() cells each.
 void checkOccupancyGrid(const OccupancyGrid& map, const std::string& who);
 
 // Fills out from a classification and the Inflation computed from it (same grid); reuses out's buffers (it
-// allocates only when out is new or the window size changed, and on every call when the Inflation inflates
-// Unknown cells: free_optimistic then needs a second distance transform without them).
+// allocates when out is new or the window size changed, and on every call for free_cautious's distance transform
+// of the Unknown cells, and for free_optimistic's when the Inflation inflates Unknown cells).
 // Throws hitmap::Error when the sizes disagree or a cell the Inflation calls free is not Traversable in classes.
 void makeOccupancyGrid(const std::vector<CellClass>& classes, const Inflation& inflation, OccupancyGrid& out);
 
@@ -54,6 +64,7 @@ void makeOccupancyGrid(const std::vector<CellClass>& classes, const Inflation& i
 // Cells outside the window that only the tolerance (or a segment along the window's lower or left edge) touches
 // are ignored. An integer walk over the cells in the order the segment meets them; no allocation.
 bool segmentIsFree(const OccupancyGrid& map, const Vec2& a_O, const Vec2& b_O, bool optimistic = false);
+bool segmentIsFree(const OccupancyGrid& map, const Vec2& a_O, const Vec2& b_O, FreeMask mask);
 
 constexpr double kSupercoverTolerance = 1e-6;  // cells
 
