@@ -1,8 +1,5 @@
 #include "hitmap/navigation/NavigationAgent.h"
 
-#include <cstdio>
-#include <cstdlib>
-
 #include "hitmap/common/Error.h"
 #include "hitmap/common/Timer.h"
 
@@ -51,11 +48,6 @@ sim::AgentCommand NavigationAgent::step(const sim::AgentInput& in) {
                                               : planners::ControlFeedback::Status::None;
   feedback_.cut = c.cut;
   feedback_.cut_at_O = c.cut_at_O;
-  if (std::getenv("HITMAP_NAV_TRACE")) {
-    std::fprintf(stderr, "frame %u pose %.2f %.2f %.2f mode %s wp %zu end %.2f %.2f ctl %d v %.2f w %.2f\n", in.frame,
-                 in.T_O_B.x, in.T_O_B.y, in.T_O_B.yaw, plan_.mode.c_str(), plan_.waypoints_O.size(),
-                 plan_.waypoints_O.back().x(), plan_.waypoints_O.back().y(), static_cast<int>(c.status), c.v_mps, c.w_rps);
-  }
   cmd.v_mps = c.v_mps;
   cmd.w_rps = c.w_rps;
   return cmd;

@@ -39,6 +39,8 @@ PurePursuitController::PurePursuitController(const Params& p) : params_(p) {
   requirePositive(p.slow_down_s, "slow_down_s");
   requirePositive(p.horizon_s, "horizon_s");
   requirePositive(p.check_step_m, "check_step_m");
+  if (!(p.blocked_turn_rps >= 0.0) || !std::isfinite(p.blocked_turn_rps))
+    throw Error("PurePursuitController: blocked_turn_rps must be finite and >= 0");
   if (!(p.near_radius_m >= 0.0) || !std::isfinite(p.near_radius_m))
     throw Error("PurePursuitController: near_radius_m must be finite and >= 0");
   if (!(p.start_free_radius_m >= 0.0) || !std::isfinite(p.start_free_radius_m))
@@ -137,6 +139,9 @@ PurePursuitController::Command PurePursuitController::compute(const Pose2& T_O_B
   auto turnOnTheSpot = [&](Status status) {
     c.v_mps = 0.0;
     c.w_rps = std::clamp(params_.turn_gain * alpha, -w_max, w_max);
+    // Blocked while facing the way: turn slowly to look around (the sensor may show a way, the planner re-plans).
+    if (status == Status::Blocked && std::abs(c.w_rps) < params_.blocked_turn_rps)
+      c.w_rps = std::copysign(params_.blocked_turn_rps, alpha == 0.0 ? 1.0 : alpha);
     c.status = status;
     return c;
   };

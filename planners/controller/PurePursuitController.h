@@ -13,11 +13,11 @@ namespace hitmap::planners {
 //
 // Safety against what the map does not show: the path is first cut where, farther than near_radius_m from the
 // robot, it enters a cell inside the window that is not cautious-free (map::FreeMask::Cautious: within the
-// robot radius plus a cell of unknown space, where a drop may hide). A planner may thus plan optimistically
-// through unknown space; the robot drives only as far as the map shows room for its disc. Nearer than
-// near_radius_m the strict mask applies: the camera never sees the cells nearest to it (its minimum range), so
-// unknown cells there are the sensor's blind zone, not unexplored space. Parts of the path outside the window are
-// not cut (the map cannot judge them; the robot never gets there without the window following it).
+// robot radius plus a cell of hidden space, where a drop may hide; the camera's blind zone near the robot is not
+// hidden, see map::OccupancyGrid). A planner may thus plan optimistically through unknown space; the robot
+// drives only as far as the map shows room for its disc. Nearer than near_radius_m (default 0) only the strict
+// mask applies. Parts of the path outside the window are not cut (the map cannot judge them; the robot never
+// gets there without the window following it).
 //
 // Each call: the lookahead point is the first point of the path, from the point nearest to the robot on, that
 // lies lookahead_m away (else the path's end). With heading error alpha to it, |alpha| > rotate_in_place_rad
@@ -28,8 +28,8 @@ namespace hitmap::planners {
 // if it does not, v is halved up to three times. If no
 // speed is free, the same is tried towards the point at half and a quarter of the lookahead (a path that bends
 // round a door jamb: the far lookahead point cuts the corner). Then the robot turns on the spot towards the
-// nearest of those points (a disc turning in place cannot collide) and the status says Blocked, for the
-// planner to re-plan.
+// nearest of those points (a disc turning in place cannot collide; at least blocked_turn_rps, to look around)
+// and the status says Blocked, for the planner to re-plan.
 // When the robot's own cell is not strictly free (it stopped inside the inflated margin of an obstacle), the
 // arc's first start_free_radius_m are not checked, so that it can move out instead of being stranded; on free
 // space every point is checked.
@@ -48,7 +48,8 @@ class PurePursuitController {
     double horizon_s = 1.0;          // the commanded arc is checked this far ahead
     double check_step_m = 0.05;
     double start_free_radius_m = 0.15;
-    double near_radius_m = 0.5;      // the strict mask applies nearer than this; the cautious one beyond
+    double near_radius_m = 0.0;      // the strict mask applies nearer than this; the cautious one beyond
+    double blocked_turn_rps = 0.5;   // the least turn rate when blocked (to look around)
     bool cautious = true;            // false: the strict mask everywhere (no cut at unknown space)
   };
 

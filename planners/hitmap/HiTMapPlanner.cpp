@@ -12,6 +12,9 @@ HiTMapPlanner::HiTMapPlanner(const Params& p) : params_(p) {
     throw Error("HiTMapPlanner: w_d and w_l must be finite, >= 0 and not both 0");
   if (!(p.goal_radius_m > 0.0) || !(p.start_radius_m > 0.0))
     throw Error("HiTMapPlanner: goal_radius_m and start_radius_m must be > 0");
+  if (p.blocked_frames < 1) throw Error("HiTMapPlanner: blocked_frames must be >= 1");
+  if (!(p.give_up_radius_m >= 0.0) || !std::isfinite(p.give_up_radius_m))
+    throw Error("HiTMapPlanner: give_up_radius_m must be finite and >= 0");
 }
 
 void bindParams(io::ParamTable& t, const std::string& prefix, HiTMapPlanner::Params& p) {
@@ -20,12 +23,29 @@ void bindParams(io::ParamTable& t, const std::string& prefix, HiTMapPlanner::Par
   HITMAP_PARAM(t, prefix, p, goal_radius_m, "a reachable node this near the goal makes the goal known (backtrace)");
   HITMAP_PARAM(t, prefix, p, start_radius_m, "how far the robot's node may be");
   HITMAP_PARAM(t, prefix, p, min_frontier_distance_m, "frontier nodes nearer to the robot are not candidates");
+  HITMAP_PARAM(t, prefix, p, blocked_frames, "frames blocked in a row before the chosen frontier is given up");
+  HITMAP_PARAM(t, prefix, p, give_up_radius_m, "frontier nodes this near a given-up one are not chosen again");
 }
 
 Plan HiTMapPlanner::step(const PlannerInput& in) {
   Plan plan;
   plan.mode = "none";
   if (in.map == nullptr) throw Error("HiTMapPlanner: no map");
+  // Give up the frontier the robot cannot get to (see Params::blocked_frames).
+  using Control = ControlFeedback::Status;
+  blocked_ = in.last_control.status == Control::Blocked ? blocked_ + 1 : 0;
+  const bool stopped_at_cut = in.last_control.cut && in.last_control.status == Control::Reached;
+  if (last_frontier_ && (blocked_ >= params_.blocked_frames || stopped_at_cut)) {
+    given_up_.push_back(*last_frontier_);
+    last_frontier_.reset();
+    blocked_ = 0;
+  }
+  auto givenUp = [&](const Vec2& f) {
+    for (const Vec2& g : given_up_)
+      if ((g - f).norm() <= params_.give_up_radius_m) return true;
+    return false;
+  };
+
   const topology::LocalArea& area = in.map->localArea();
   const auto& nodes = area.nodes();
   const Vec2 robot = in.T_O_B.translation();
@@ -77,7 +97,7 @@ Plan HiTMapPlanner::step(const PlannerInput& in) {
   for (std::size_t n = 0; n < nodes.size(); ++n) {
     if (!reach[n] || !nodes[n].frontier || static_cast<int>(n) == start) continue;
     const Vec2& f = nodes[n].position_O;
-    if ((f - robot).norm() < params_.min_frontier_distance_m) continue;
+    if ((f - robot).norm() < params_.min_frontier_distance_m || givenUp(f)) continue;
     const double u = params_.w_d * (f - in.goal_O).norm() + (last_frontier_ ? params_.w_l * (*last_frontier_ - f).norm() : 0.0);
     if (u < best) {
       best = u;

@@ -2,6 +2,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "hitmap/io/ParamTable.h"
 #include "hitmap/planners/ExplorationPlanner.h"
@@ -28,16 +29,28 @@ class HiTMapPlanner : public ExplorationPlanner {
     // Frontier nodes nearer than this are not candidates: the cells around and under the robot stay unknown to a
     // forward camera that sees nothing nearer than 0.4 m, so a frontier there never clears by going to it.
     double min_frontier_distance_m = 1.0;
+    // A frontier the robot cannot get to - the controller blocked for blocked_frames frames in a row, or it stopped
+    // where the plan was cut at hidden space - is given up: no frontier node within give_up_radius_m of it is
+    // chosen again in this episode.
+    int blocked_frames = 6;
+    double give_up_radius_m = 0.6;
   };
 
   explicit HiTMapPlanner(const Params& params);
   std::string name() const override { return "hitmap"; }
   Plan step(const PlannerInput& input) override;
-  void clear() override { last_frontier_.reset(); }
+  void clear() override {
+    last_frontier_.reset();
+    given_up_.clear();
+    blocked_ = 0;
+  }
+  const std::vector<Vec2>& givenUp() const { return given_up_; }
 
  private:
   Params params_;
   std::optional<Vec2> last_frontier_;
+  std::vector<Vec2> given_up_;
+  int blocked_ = 0;
 };
 
 void bindParams(io::ParamTable& table, const std::string& prefix, HiTMapPlanner::Params& p);

@@ -35,6 +35,7 @@ LocalMappingTimes LocalMapper::update(const pcl::PointCloud<pcl::PointXYZ>& clou
   const map::WindowGrid grid = elevation_.grid();
   elevation_.unroll(heights_, variances_);
   elevation_.unrollVertical(vertical_);
+  elevation_.unrollLookedOver(looked_over_);
   traversability_.update(grid, heights_, variances_, vertical_);
   times.traversability_ms = stage.elapsedMs();
 
@@ -53,7 +54,7 @@ LocalMappingTimes LocalMapper::update(const pcl::PointCloud<pcl::PointXYZ>& clou
 std::size_t LocalMapper::memoryBytes() const {
   return elevation_.memoryBytes() + traversability_.memoryBytes() + inflation_.memoryBytes() +
          detector_.memoryBytes() + frontiers_.memoryBytes() + (heights_.capacity() + variances_.capacity()) * sizeof(float) +
-         vertical_.capacity();
+         vertical_.capacity() + looked_over_.capacity();
 }
 
 }  // namespace hitmap

@@ -54,6 +54,8 @@ class LocalMapper {
   const map::Inflation& inflation() const { return inflation_; }
   const frontier::FrontierResult& frontiers() const { return frontiers_; }
   const map::IntegrationStats& lastIntegration() const { return last_integration_; }
+  // The elevation map's looked-over flags in window order (for OccupancyGrid::free_cautious).
+  const std::vector<std::uint8_t>& lookedOver() const { return looked_over_; }
   // Window cell of the robot at the last update.
   int robotIx() const { return robot_ix_; }
   int robotIy() const { return robot_iy_; }
@@ -69,7 +71,7 @@ class LocalMapper {
   frontier::FrontierResult frontiers_;
   map::IntegrationStats last_integration_;
   std::vector<float> heights_, variances_;
-  std::vector<std::uint8_t> vertical_;
+  std::vector<std::uint8_t> vertical_, looked_over_;
   int robot_ix_ = 0, robot_iy_ = 0;
   bool first_update_ = true;
 };

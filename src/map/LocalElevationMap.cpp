@@ -12,6 +12,15 @@ namespace hitmap::map {
 
 namespace {
 
+constexpr int kAzimuthBins = 360;
+
+int azimuthBin(double dx, double dy) {
+  const double a = std::atan2(dy, dx);  // [-pi, pi]
+  const int bin = static_cast<int>((a + M_PI) * (kAzimuthBins / (2.0 * M_PI)));
+  return bin < 0 ? 0 : bin >= kAzimuthBins ? kAzimuthBins - 1 : bin;
+}
+
+
 constexpr int kMaxCells = 4096;        // per side (4096^2 cells of 12 bytes: 200 MB)
 constexpr double kMaxCellIndex = 1073741824.0;  // 2^30: global cell indices stay far from int overflow
 constexpr double kMaxBaseZ = 1e6;
@@ -61,6 +70,10 @@ LocalElevationMap::LocalElevationMap(const Params& params) : params_(params) {
   cells_.assign(static_cast<std::size_t>(n_) * n_, HeightCell{});
   frame_span_.assign(cells_.size(), FrameSpan{});
   vertical_.assign(cells_.size(), 0);
+  require(p.look_over_min_range_m >= 0.0, "look_over_min_range_m", "must be >= 0 (infinity: off)", p.look_over_min_range_m);
+  require(std::isfinite(p.look_over_min_height_m) && p.look_over_min_height_m >= 0.0, "look_over_min_height_m",
+          "must be finite and >= 0", p.look_over_min_height_m);
+  azimuth_bins_.assign(kAzimuthBins, AzimuthBin{});
   span_threshold_ = verticalSpanThreshold(p.vertical_span_m, p.resolution_m);
   touched_.reserve(cells_.size());
   cells_.shrink_to_fit();
@@ -108,6 +121,8 @@ IntegrationStats LocalElevationMap::integrate(const pcl::PointCloud<pcl::PointXY
   IntegrationStats stats;
   stats.points_in = cloud_S.size();
   const WindowGrid grid = grid_;
+  const Vec3 sensor = T_O_S.translation();
+  const bool look_over = std::isfinite(params_.look_over_min_range_m);
   std::size_t initialized = 0, fused = 0, replaced = 0, rejected = 0;
   const DroppedPoints dropped = forEachPointInBand<std::size_t>(
       cloud_S, T_O_S, base_z_O - params_.band_below_m, base_z_O + params_.band_above_m,
@@ -120,6 +135,13 @@ IntegrationStats LocalElevationMap::integrate(const pcl::PointCloud<pcl::PointXY
       [&](std::size_t key, const Vec3& p_O, const Vec3& p_S) {
         const float v = pointVariance(static_cast<float>(p_S.squaredNorm()), fusion_);
         const float z = static_cast<float>(p_O.z());
+        if (look_over) {
+          const double dx = p_O.x() - sensor.x(), dy = p_O.y() - sensor.y();
+          const int bin = azimuthBin(dx, dy);
+          const float r2 = static_cast<float>(dx * dx + dy * dy);
+          AzimuthBin& b = azimuth_bins_[bin];
+          if (r2 > b.range2) b = AzimuthBin{r2, static_cast<float>(p_O.x()), static_cast<float>(p_O.y()), z};
+        }
         FrameSpan& f = frame_span_[key];
         float& lo = f.lo;
         float& hi = f.hi;
@@ -143,7 +165,7 @@ IntegrationStats LocalElevationMap::integrate(const pcl::PointCloud<pcl::PointXY
     HeightCell& c = cells_[key];
     FrameSpan& f = frame_span_[key];
     if (f.hi - f.lo > span && c.count > 0) {
-      vertical_[key] = 1;
+      vertical_[key] |= kVerticalBit;
       if (f.hi > c.height) {
         c.height = f.hi;
         c.count = 1;
@@ -153,6 +175,7 @@ IntegrationStats LocalElevationMap::integrate(const pcl::PointCloud<pcl::PointXY
     f = FrameSpan{};
   }
   touched_.clear();
+  if (look_over) markLookedOver(sensor);
   stats.non_finite = dropped.non_finite;
   stats.outside_window = dropped.outside_map;
   stats.outside_band = dropped.outside_band;
@@ -193,7 +216,34 @@ void LocalElevationMap::clear() {
 
 bool LocalElevationMap::isVertical(int ix, int iy) const {
   cellAt(ix, iy);  // range check
-  return vertical_[slot(ix, iy)] != 0;
+  return (vertical_[slot(ix, iy)] & kVerticalBit) != 0;
+}
+
+bool LocalElevationMap::isLookedOver(int ix, int iy) const {
+  cellAt(ix, iy);  // range check
+  return (vertical_[slot(ix, iy)] & kLookedOverBit) != 0;
+}
+
+void LocalElevationMap::markLookedOver(const Vec3& sensor_O) {
+  // Each bin's ray, in plan view, from look_over_min_range_m to where it comes down to look_over_min_height_m
+  // above its hit, sampled every half cell. The ray's height over plan distance t is linear: z_s + (z_hit - z_s) t / range.
+  const double res = grid_.resolution_m, step = 0.5 * res, r0 = params_.look_over_min_range_m;
+  const double h = params_.look_over_min_height_m;
+  const Vec2 sensor = sensor_O.head<2>();
+  for (AzimuthBin& b : azimuth_bins_) {
+    if (b.range2 < 0.0f) continue;
+    const double range = std::sqrt(static_cast<double>(b.range2));
+    const double drop = sensor_O.z() - b.z;  // the ray's height above its hit at the sensor
+    const double t_end = drop > h ? range * (1.0 - h / drop) : 0.0;
+    if (t_end > r0) {
+      const Vec2 dir = (Vec2(b.x, b.y) - sensor) / range;
+      for (double t = r0; t < t_end; t += step) {
+        int ix = 0, iy = 0;
+        if (grid_.cellOf(sensor + t * dir, ix, iy)) vertical_[slot(ix, iy)] |= kLookedOverBit;
+      }
+    }
+    b = AzimuthBin{};
+  }
 }
 
 void LocalElevationMap::unrollVertical(std::vector<std::uint8_t>& vertical) const {
@@ -201,7 +251,17 @@ void LocalElevationMap::unrollVertical(std::vector<std::uint8_t>& vertical) cons
   for (int iy = 0; iy < n_; ++iy) {
     const std::uint8_t* row = vertical_.data() + static_cast<std::size_t>(circularIndex(iy, start_y_, n_)) * n_;
     std::uint8_t* out = vertical.data() + static_cast<std::size_t>(iy) * n_;
-    for (int ix = 0, sx = start_x_; ix < n_; ++ix, sx = (sx + 1 == n_ ? 0 : sx + 1)) out[ix] = row[sx];
+    for (int ix = 0, sx = start_x_; ix < n_; ++ix, sx = (sx + 1 == n_ ? 0 : sx + 1)) out[ix] = row[sx] & kVerticalBit;
+  }
+}
+
+void LocalElevationMap::unrollLookedOver(std::vector<std::uint8_t>& looked_over) const {
+  if (looked_over.size() != vertical_.size()) looked_over.resize(vertical_.size());
+  for (int iy = 0; iy < n_; ++iy) {
+    const std::uint8_t* row = vertical_.data() + static_cast<std::size_t>(circularIndex(iy, start_y_, n_)) * n_;
+    std::uint8_t* out = looked_over.data() + static_cast<std::size_t>(iy) * n_;
+    for (int ix = 0, sx = start_x_; ix < n_; ++ix, sx = (sx + 1 == n_ ? 0 : sx + 1))
+      out[ix] = (row[sx] & kLookedOverBit) ? 1 : 0;
   }
 }
 
@@ -256,7 +316,8 @@ void LocalElevationMap::unroll(std::vector<float>& height, std::vector<float>& v
 
 std::size_t LocalElevationMap::memoryBytes() const {
   return sizeof(*this) + cells_.capacity() * sizeof(HeightCell) +
-         frame_span_.capacity() * sizeof(FrameSpan) + touched_.capacity() * sizeof(std::uint32_t) + vertical_.capacity();
+         frame_span_.capacity() * sizeof(FrameSpan) + touched_.capacity() * sizeof(std::uint32_t) + vertical_.capacity() +
+         azimuth_bins_.capacity() * sizeof(AzimuthBin);
 }
 
 }  // namespace hitmap::map

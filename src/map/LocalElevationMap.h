@@ -94,6 +94,17 @@ class LocalElevationMap {
     // spans in one cell, diagonally (steeper ramps at coarse cells may be refused); infinity: off (GEM). With a noisy sensor the points of a
     // floor cell span about 4 sigma: raise it above that (or off), or floors read high and refused.
     double vertical_span_m = 0.0;
+    // Cells that a ray passed over (in plan view, between the sensor and its hit) farther than
+    // look_over_min_range_m from the sensor and more than look_over_min_height_m above its hit are flagged looked
+    // over (isLookedOver()) until they leave the window. An Unknown cell looked over was hidden from a sensor
+    // that looked over it at some height - by a drop's edge (the ray passes high above the band beyond the edge,
+    // down to the lower floor) or an obstacle - so a robot should keep its disc off it. An Unknown cell never
+    // looked over lies outside the field of view, in the camera's blind zone near the robot (its minimum range),
+    // or between the sparse floor hits of a low sensor far away (the rays there run just above the floor), and is
+    // merely unobserved. Rays are binned by azimuth (1 deg bins, the farthest point of each bin stands for it).
+    // look_over_min_range_m infinity: off (nothing is flagged).
+    double look_over_min_range_m = 0.5;
+    double look_over_min_height_m = 0.15;
   };
 
   LocalElevationMap();  // default Params
@@ -133,6 +144,8 @@ class LocalElevationMap {
   std::uint32_t count(int ix, int iy) const { return cellAt(ix, iy).count; }
   // The cell held a vertical surface in some frame since it entered the window (see Params::vertical_span_m).
   bool isVertical(int ix, int iy) const;
+  // A ray passed over the cell beyond look_over_min_range_m since it entered the window.
+  bool isLookedOver(int ix, int iy) const;
   const HeightCell& cell(int ix, int iy) const { return cellAt(ix, iy); }
 
   // Window-ordered copies of the layers (NaN for unknown cells in both); resizes only when the sizes differ,
@@ -140,6 +153,8 @@ class LocalElevationMap {
   void unroll(std::vector<float>& height, std::vector<float>& variance) const;
   // The vertical flags in window order (1: vertical), resized like unroll's layers.
   void unrollVertical(std::vector<std::uint8_t>& vertical) const;
+  // The looked-over flags (1 or 0) in window order, as unrollVertical().
+  void unrollLookedOver(std::vector<std::uint8_t>& looked_over) const;
 
   // Bytes held (the cell buffer's capacity and the object): constant over a run.
   std::size_t memoryBytes() const;
@@ -159,7 +174,14 @@ class LocalElevationMap {
   Vec2i origin_cell_ = Vec2i::Zero();
   int start_x_ = 0, start_y_ = 0;  // storage slot of window cell 0 per axis: floorMod(origin_cell_, n_)
   std::vector<HeightCell> cells_;  // storage order: slot (sx, sy) at sy * n_ + sx
-  std::vector<std::uint8_t> vertical_;  // storage order, as cells_
+  std::vector<std::uint8_t> vertical_;  // storage order, as cells_: kVerticalBit | kLookedOverBit
+  static constexpr std::uint8_t kVerticalBit = 1, kLookedOverBit = 2;
+  struct AzimuthBin {  // the farthest in-band point of a frame in one azimuth bin
+    float range2 = -1.0f;  // plan-view range squared
+    float x = 0.0f, y = 0.0f, z = 0.0f;
+  };
+  std::vector<AzimuthBin> azimuth_bins_;
+  void markLookedOver(const Vec3& sensor_O);
   float span_threshold_ = 0.0f;         // the effective vertical_span_m
   // Scratch of integrate(): per slot the lowest and highest point of the frame (NaN: untouched), and the
   // slots touched.

@@ -174,7 +174,8 @@ void checkOccupancyGrid(const OccupancyGrid& map, const std::string& who) {
   layer("free_optimistic", map.free_optimistic.size());
 }
 
-void makeOccupancyGrid(const std::vector<CellClass>& classes, const Inflation& inflation, OccupancyGrid& out) {
+void makeOccupancyGrid(const std::vector<CellClass>& classes, const Inflation& inflation, OccupancyGrid& out,
+                       const std::vector<std::uint8_t>* looked_over) {
   const WindowGrid& grid = inflation.grid();
   const std::size_t n = grid.cellCount();
   const std::string window = " (" + std::to_string(grid.size) + " x " + std::to_string(grid.size) + ")";
@@ -206,10 +207,15 @@ void makeOccupancyGrid(const std::vector<CellClass>& classes, const Inflation& i
     obstacles_only.update(grid, classes);
     fillOptimistic(classes, obstacles_only, out.free_optimistic);
   }
-  // Cautious: Unknown cells alone, inflated by one cell more (the known cell next to them may hold the edge).
+  // Cautious: the hidden cells alone, inflated by one cell more (the known cell next to them may hold the edge).
+  if (looked_over != nullptr && looked_over->size() != n)
+    throw Error("makeOccupancyGrid: looked_over has " + cellsText(looked_over->size()) + ", the window " + cellsText(n) +
+                window);
   std::vector<CellClass> unknown_only(n);
   for (std::size_t i = 0; i < n; ++i)
-    unknown_only[i] = classes[i] == CellClass::Unknown ? CellClass::NonTraversable : CellClass::Traversable;
+    unknown_only[i] = classes[i] == CellClass::Unknown && (looked_over == nullptr || (*looked_over)[i] != 0)
+                          ? CellClass::NonTraversable
+                          : CellClass::Traversable;
   Inflation::Params cautious = inflation.params();
   cautious.unknown_is_obstacle = false;
   cautious.robot_radius_m += grid.resolution_m;

@@ -19,10 +19,13 @@ namespace hitmap::map {
 // radius from every NonTraversable cell centre (exactly Inflation::freeMask()).
 // free_optimistic[i] == 1: the same, but Unknown cells count as standing room too (planning that is
 // optimistic about unknown space): the cell is not NonTraversable and is clear of NonTraversable cells.
-// free_cautious[i] == 1: free, and farther than the robot radius plus one cell from every Unknown cell centre, so
-// that a disc on the cell covers only known ground, and not the last known cell before unknown ones either. This
-// is the mask to drive on: the cells beyond a drop's edge stay unknown (the edge hides them), and the known cell
-// at the edge may hold the drop (seen from above, a cliff's top is a plateau).
+// free_cautious[i] == 1: free, and farther than the robot radius plus one cell from every hidden cell centre, so
+// that a disc on the cell covers no hidden cell, nor the last known cell before one. Hidden: Unknown and looked
+// over by the sensor (LocalElevationMap::isLookedOver: something hid it from a sensor that looked its way), or
+// every Unknown cell when no looked-over layer is given. This is the mask to drive on: the cells beyond a drop's
+// edge stay unknown (the edge hides them), and the known cell at the edge may hold the drop (seen from above, a
+// cliff's top is a plateau); Unknown cells that no ray passed over (the camera's blind zone, beside the field of
+// view) are merely unobserved.
 enum class FreeMask : std::uint8_t { Strict, Optimistic, Cautious };
 const char* freeMaskName(FreeMask m);  // "strict", "optimistic", "cautious"
 
@@ -53,7 +56,9 @@ void checkOccupancyGrid(const OccupancyGrid& map, const std::string& who);
 // allocates when out is new or the window size changed, and on every call for free_cautious's distance transform
 // of the Unknown cells, and for free_optimistic's when the Inflation inflates Unknown cells).
 // Throws hitmap::Error when the sizes disagree or a cell the Inflation calls free is not Traversable in classes.
-void makeOccupancyGrid(const std::vector<CellClass>& classes, const Inflation& inflation, OccupancyGrid& out);
+// looked_over (window order, optional): the sensor's looked-over flags for free_cautious (see there).
+void makeOccupancyGrid(const std::vector<CellClass>& classes, const Inflation& inflation, OccupancyGrid& out,
+                       const std::vector<std::uint8_t>* looked_over = nullptr);
 
 // True when every cell that the segment a_O-b_O passes through (its supercover: each cell whose closed
 // square the segment touches, so a segment through a cell corner checks all four cells) is free in the

@@ -1,0 +1,40 @@
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "hitmap/navigation/NavigationAgent.h"
+#include "hitmap/planners/Registry.h"
+#include "hitmap/sim/Episode.h"
+#include "hitmap/world/World.h"
+
+namespace hitmap::test {
+
+// The paper's simulation configuration (Table I) for episode tests: 5 m window at 0.1 m, roadmap every 0.3 m,
+// submaps every 5 m, and the whole topology in the local area.
+inline navigation::NavigationAgent::Params simAgentConfig() {
+  navigation::NavigationAgent::Params p;
+  p.map.mapper.elevation.size_m = 5.0;
+  p.map.mapper.elevation.resolution_m = 0.1;
+  p.map.roadmap.sample_interval_m = 0.3;
+  p.map.topology.submap_interval_m = 5.0;
+  p.map.local_area.hops = 1000;  // the whole topology (see HiTMapPlanner)
+  // Obstacles are inflated from cell centres: half a cell more keeps the 0.2 m disc off their edges.
+  p.map.mapper.inflation.robot_radius_m = 0.2 + 0.05 + 0.02;
+  return p;
+}
+
+// One episode of `planner` from the world's first query, with the simulation defaults and `seed`.
+inline sim::EpisodeResult runQuery(const world::World& world, const std::string& planner, std::uint64_t seed,
+                                   int max_frames, std::unique_ptr<navigation::NavigationAgent>* agent_out = nullptr) {
+  const auto& q = world.queries().front();
+  auto agent = std::make_unique<navigation::NavigationAgent>(simAgentConfig(), planners::makePlanner(planner));
+  sim::EpisodeParams p;
+  p.seed = seed;
+  p.max_frames = max_frames;
+  const auto r = sim::runEpisode(world, Pose2(q.start.x(), q.start.y(), q.start_yaw), q.goal, *agent, p);
+  if (agent_out) *agent_out = std::move(agent);
+  return r;
+}
+
+}  // namespace hitmap::test
