@@ -37,6 +37,8 @@ elevation:
   noise_a_m: 0.018                       # point height sigma = a + b * range^2: a
   noise_b_per_m: 0.0006                  # point height sigma = a + b * range^2: b
   vertical_span_m: 0.0                   # a cell whose points of one frame span more is vertical: top kept, refused (0: auto, .inf: off)
+  look_over_min_range_m: 0.5             # cells rays pass over beyond this range are flagged looked over (.inf: off)
+  look_over_min_height_m: 0.15           # ... and where the ray runs more than this above its hit
 traversability:
   window_radius_cells: 2                 # k: the feature window is (2k+1)^2 cells (authors: 2)
   min_valid: 8                           # valid cells needed in the window, centre included (authors: 8)
@@ -55,3 +57,5 @@ frontiers:
   min_cluster_cells: 3                   # smaller frontier clusters are dropped
   start_search_radius_m: 1.0             # how far from the robot cell the wave may start
   window_edge_is_frontier: false         # cells beyond the window edge count as unknown
+initial_ground_radius_m: 0.0             # unknown cells this near the first pose are assumed ground (0: off)
+initial_ground_sigma_m: 0.02             # standard deviation of that assumed ground
