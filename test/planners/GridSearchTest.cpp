@@ -83,7 +83,7 @@ TEST(GridSearch, DistancesMatchTheOctileMetricOnOpenFloorAndStartNearTheWall) {
   ASSERT_EQ(sx, 27);  // cells 28, 29 are within 0.2 m of the wall's cell centres
   EXPECT_EQ(sy, 20);
   // On open floor west of the wall, away from the unknown corner, the distance is the octile distance.
-  for (const Vec2i c : {Vec2i(20, 20), Vec2i(20, 30), Vec2i(15, 35), Vec2i(27, 45)}) {
+  for (const Vec2i& c : {Vec2i(20, 20), Vec2i(20, 30), Vec2i(15, 35), Vec2i(27, 45)}) {
     const int dx = std::abs(c.x() - sx), dy = std::abs(c.y() - sy);
     const double octile = 0.1 * (std::max(dx, dy) + (std::sqrt(2.0) - 1.0) * std::min(dx, dy));
     EXPECT_NEAR(d[g.index(c.x(), c.y())], octile, 1e-4) << c.transpose();
