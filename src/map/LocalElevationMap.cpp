@@ -20,7 +20,6 @@ int azimuthBin(double dx, double dy) {
   return bin < 0 ? 0 : bin >= kAzimuthBins ? kAzimuthBins - 1 : bin;
 }
 
-
 constexpr int kMaxCells = 4096;        // per side (4096^2 cells of 12 bytes: 200 MB)
 constexpr double kMaxCellIndex = 1073741824.0;  // 2^30: global cell indices stay far from int overflow
 constexpr double kMaxBaseZ = 1e6;
@@ -69,7 +68,7 @@ LocalElevationMap::LocalElevationMap(const Params& params) : params_(params) {
   grid_.resolution_m = p.resolution_m;
   cells_.assign(static_cast<std::size_t>(n_) * n_, HeightCell{});
   frame_span_.assign(cells_.size(), FrameSpan{});
-  vertical_.assign(cells_.size(), 0);
+  flags_.assign(cells_.size(), 0);
   require(p.look_over_min_range_m >= 0.0, "look_over_min_range_m", "must be >= 0 (infinity: off)", p.look_over_min_range_m);
   require(std::isfinite(p.look_over_min_height_m) && p.look_over_min_height_m >= 0.0, "look_over_min_height_m",
           "must be finite and >= 0", p.look_over_min_height_m);
@@ -165,7 +164,7 @@ IntegrationStats LocalElevationMap::integrate(const pcl::PointCloud<pcl::PointXY
     HeightCell& c = cells_[key];
     FrameSpan& f = frame_span_[key];
     if (f.hi - f.lo > span && c.count > 0) {
-      vertical_[key] |= kVerticalBit;
+      flags_[key] |= kVerticalBit;
       if (f.hi > c.height) {
         c.height = f.hi;
         c.count = 1;
@@ -211,17 +210,17 @@ std::size_t LocalElevationMap::assumeGround(const Vec2& centre_O, double radius_
 
 void LocalElevationMap::clear() {
   std::fill(cells_.begin(), cells_.end(), HeightCell{});
-  std::fill(vertical_.begin(), vertical_.end(), 0);
+  std::fill(flags_.begin(), flags_.end(), 0);
 }
 
 bool LocalElevationMap::isVertical(int ix, int iy) const {
   cellAt(ix, iy);  // range check
-  return (vertical_[slot(ix, iy)] & kVerticalBit) != 0;
+  return (flags_[slot(ix, iy)] & kVerticalBit) != 0;
 }
 
 bool LocalElevationMap::isLookedOver(int ix, int iy) const {
   cellAt(ix, iy);  // range check
-  return (vertical_[slot(ix, iy)] & kLookedOverBit) != 0;
+  return (flags_[slot(ix, iy)] & kLookedOverBit) != 0;
 }
 
 void LocalElevationMap::markLookedOver(const Vec3& sensor_O) {
@@ -239,43 +238,39 @@ void LocalElevationMap::markLookedOver(const Vec3& sensor_O) {
       const Vec2 dir = (Vec2(b.x, b.y) - sensor) / range;
       for (double t = r0; t < t_end; t += step) {
         int ix = 0, iy = 0;
-        if (grid_.cellOf(sensor + t * dir, ix, iy)) vertical_[slot(ix, iy)] |= kLookedOverBit;
+        if (grid_.cellOf(sensor + t * dir, ix, iy)) flags_[slot(ix, iy)] |= kLookedOverBit;
       }
     }
     b = AzimuthBin{};
   }
 }
 
-void LocalElevationMap::unrollVertical(std::vector<std::uint8_t>& vertical) const {
-  if (vertical.size() != vertical_.size()) vertical.resize(vertical_.size());
+void LocalElevationMap::unrollFlag(std::uint8_t bit, std::vector<std::uint8_t>& out) const {
+  if (out.size() != flags_.size()) out.resize(flags_.size());
   for (int iy = 0; iy < n_; ++iy) {
-    const std::uint8_t* row = vertical_.data() + static_cast<std::size_t>(circularIndex(iy, start_y_, n_)) * n_;
-    std::uint8_t* out = vertical.data() + static_cast<std::size_t>(iy) * n_;
-    for (int ix = 0, sx = start_x_; ix < n_; ++ix, sx = (sx + 1 == n_ ? 0 : sx + 1)) out[ix] = row[sx] & kVerticalBit;
+    const std::uint8_t* row = flags_.data() + static_cast<std::size_t>(circularIndex(iy, start_y_, n_)) * n_;
+    std::uint8_t* dst = out.data() + static_cast<std::size_t>(iy) * n_;
+    for (int ix = 0, sx = start_x_; ix < n_; ++ix, sx = (sx + 1 == n_ ? 0 : sx + 1)) dst[ix] = (row[sx] & bit) ? 1 : 0;
   }
 }
 
+void LocalElevationMap::unrollVertical(std::vector<std::uint8_t>& vertical) const { unrollFlag(kVerticalBit, vertical); }
+
 void LocalElevationMap::unrollLookedOver(std::vector<std::uint8_t>& looked_over) const {
-  if (looked_over.size() != vertical_.size()) looked_over.resize(vertical_.size());
-  for (int iy = 0; iy < n_; ++iy) {
-    const std::uint8_t* row = vertical_.data() + static_cast<std::size_t>(circularIndex(iy, start_y_, n_)) * n_;
-    std::uint8_t* out = looked_over.data() + static_cast<std::size_t>(iy) * n_;
-    for (int ix = 0, sx = start_x_; ix < n_; ++ix, sx = (sx + 1 == n_ ? 0 : sx + 1))
-      out[ix] = (row[sx] & kLookedOverBit) ? 1 : 0;
-  }
+  unrollFlag(kLookedOverBit, looked_over);
 }
 
 void LocalElevationMap::clearColumn(int sx) {
   for (int sy = 0; sy < n_; ++sy) {
     cells_[static_cast<std::size_t>(sy) * n_ + sx] = HeightCell{};
-    vertical_[static_cast<std::size_t>(sy) * n_ + sx] = 0;
+    flags_[static_cast<std::size_t>(sy) * n_ + sx] = 0;
   }
 }
 
 void LocalElevationMap::clearRow(int sy) {
   const auto begin = cells_.begin() + static_cast<std::ptrdiff_t>(sy) * n_;
   std::fill(begin, begin + n_, HeightCell{});
-  std::fill(vertical_.begin() + static_cast<std::ptrdiff_t>(sy) * n_, vertical_.begin() + static_cast<std::ptrdiff_t>(sy + 1) * n_, 0);
+  std::fill(flags_.begin() + static_cast<std::ptrdiff_t>(sy) * n_, flags_.begin() + static_cast<std::ptrdiff_t>(sy + 1) * n_, 0);
 }
 
 const HeightCell& LocalElevationMap::cellAt(int ix, int iy) const {
@@ -316,7 +311,7 @@ void LocalElevationMap::unroll(std::vector<float>& height, std::vector<float>& v
 
 std::size_t LocalElevationMap::memoryBytes() const {
   return sizeof(*this) + cells_.capacity() * sizeof(HeightCell) +
-         frame_span_.capacity() * sizeof(FrameSpan) + touched_.capacity() * sizeof(std::uint32_t) + vertical_.capacity() +
+         frame_span_.capacity() * sizeof(FrameSpan) + touched_.capacity() * sizeof(std::uint32_t) + flags_.capacity() +
          azimuth_bins_.capacity() * sizeof(AzimuthBin);
 }
 

@@ -174,7 +174,7 @@ class LocalElevationMap {
   Vec2i origin_cell_ = Vec2i::Zero();
   int start_x_ = 0, start_y_ = 0;  // storage slot of window cell 0 per axis: floorMod(origin_cell_, n_)
   std::vector<HeightCell> cells_;  // storage order: slot (sx, sy) at sy * n_ + sx
-  std::vector<std::uint8_t> vertical_;  // storage order, as cells_: kVerticalBit | kLookedOverBit
+  std::vector<std::uint8_t> flags_;  // storage order, as cells_: kVerticalBit | kLookedOverBit
   static constexpr std::uint8_t kVerticalBit = 1, kLookedOverBit = 2;
   struct AzimuthBin {  // the farthest in-band point of a frame in one azimuth bin
     float range2 = -1.0f;  // plan-view range squared
@@ -182,6 +182,7 @@ class LocalElevationMap {
   };
   std::vector<AzimuthBin> azimuth_bins_;
   void markLookedOver(const Vec3& sensor_O);
+  void unrollFlag(std::uint8_t bit, std::vector<std::uint8_t>& out) const;  // 1 where the bit is set, window order
   float span_threshold_ = 0.0f;         // the effective vertical_span_m
   // Scratch of integrate(): per slot the lowest and highest point of the frame (NaN: untouched), and the
   // slots touched.
