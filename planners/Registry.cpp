@@ -1,7 +1,12 @@
 #include "hitmap/planners/Registry.h"
 
 #include "hitmap/common/Error.h"
+#include "hitmap/planners/frontier/FrontierPlanner.h"
+#include "hitmap/planners/gem_costmap/GemCostmapPlanner.h"
 #include "hitmap/planners/hitmap/HiTMapPlanner.h"
+#include "hitmap/planners/ompl_query/OmplReplanner.h"
+#include "hitmap/planners/nbv/NbvPlanner.h"
+#include "hitmap/planners/aep/AepPlanner.h"
 
 namespace hitmap::planners {
 
@@ -20,6 +25,12 @@ std::unique_ptr<PlannerFactory> factoryOf() {
 // The one list of planners. Add a line here for a new planner (README "Adding a planner").
 const Entry kPlanners[] = {
     {"hitmap", &factoryOf<HiTMapPlanner>},
+    {"ompl:RRT", [] { return omplReplannerFactory("RRT"); }},
+    {"ompl:RRTConnect", [] { return omplReplannerFactory("RRTConnect"); }},
+    {"gem_costmap", &factoryOf<GemCostmapPlanner>},
+    {"frontier", &factoryOf<FrontierPlanner>},
+    {"nbv", &factoryOf<NbvPlanner>},
+    {"aep", &factoryOf<AepPlanner>},
 };
 
 }  // namespace
@@ -31,6 +42,7 @@ std::vector<std::string> plannerNames() {
 }
 
 std::unique_ptr<PlannerFactory> plannerFactory(const std::string& name) {
+  if (name.rfind("ompl:", 0) == 0) return omplReplannerFactory(name.substr(5));  // any OMPL planner
   for (const Entry& e : kPlanners)
     if (name == e.name) return e.factory();
   std::string known;

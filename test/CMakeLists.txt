@@ -39,7 +39,7 @@ hitmap_add_tests(planners hitmap::planners hitmap::sim)
 hitmap_add_tests(navigation hitmap::navigation)
 hitmap_add_tests(cli hitmap::common nlohmann_json::nlohmann_json hitmap_ext_pcl hitmap_ext_octomap)
 # Tests that run the hitmap binary need it built first.
-foreach(t CliTest SnapshotTest MappingBenchTest ConfigTest)
+foreach(t CliTest SnapshotTest MappingBenchTest ConfigTest QueryBenchTest NavigateTest)
   if(TARGET ${t})
     add_dependencies(${t} hitmap_cli)
   endif()

@@ -49,6 +49,27 @@ std::vector<std::string> Args::all(const std::string& flag) const {
   return out;
 }
 
+long Args::getInteger(const std::string& flag, long fallback, long min_value) const {
+  if (!has(flag)) return fallback;
+  const std::string s = get(flag);
+  std::size_t used = 0;
+  long v = 0;
+  try {
+    v = std::stol(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != s.size()) throw UsageError(flag + " '" + s + "' is not an integer");
+  if (v < min_value) throw UsageError(flag + " must be >= " + std::to_string(min_value) + " (got " + s + ")");
+  return v;
+}
+
+double Args::getPositive(const std::string& flag, double fallback) const {
+  const double v = getDouble(flag, fallback);
+  if (!(v > 0.0)) throw UsageError(flag + " '" + get(flag) + "' is not a positive number");
+  return v;
+}
+
 double Args::getDouble(const std::string& flag, double fallback) const {
   const auto it = flags_.find(flag);
   if (it == flags_.end()) return fallback;

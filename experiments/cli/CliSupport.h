@@ -28,6 +28,10 @@ class Args {
   std::string require(const std::string& flag) const;
   std::vector<std::string> all(const std::string& flag) const;
   double getDouble(const std::string& flag, double fallback) const;
+  // An integer flag, at least min_value; UsageError naming the flag otherwise.
+  long getInteger(const std::string& flag, long fallback, long min_value) const;
+  // A finite number > 0; UsageError naming the flag otherwise.
+  double getPositive(const std::string& flag, double fallback) const;
   void requireKnown(const std::vector<std::string>& known) const;
 
  private:
@@ -45,5 +49,6 @@ using Command = int (*)(const std::vector<std::string>& args);
 int worldCommand(const std::vector<std::string>& args);
 int snapshotCommand(const std::vector<std::string>& args);
 int mappingBenchCommand(const std::vector<std::string>& args);
+int queryBenchCommand(const std::vector<std::string>& args);
 
 }  // namespace hitmap::cli

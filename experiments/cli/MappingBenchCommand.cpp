@@ -47,21 +47,6 @@ struct WalkParams {
   double lookahead_s = 1.5;     // the walk turns away when the arc this far ahead would collide
 };
 
-long integerFlag(const Args& args, const std::string& flag, long fallback, long min_value) {
-  if (!args.has(flag)) return fallback;
-  const std::string s = args.get(flag);
-  std::size_t used = 0;
-  long v = 0;
-  try {
-    v = std::stol(s, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != s.size()) throw UsageError(flag + " '" + s + "' is not an integer");
-  if (v < min_value) throw UsageError(flag + " must be >= " + std::to_string(min_value) + " (got " + s + ")");
-  return v;
-}
-
 Pose2 parseStart(const std::string& s) {
   std::vector<double> v;
   std::stringstream in(s);
@@ -192,8 +177,8 @@ int mappingBenchCommand(const std::vector<std::string>& argv) {
     throw UsageError("unexpected argument '" + args.positionals()[0] + "' (hitmap mapping-bench --help)");
   const std::string uri = args.require("--world");
   const std::string out = args.require("--out");
-  const long frames = integerFlag(args, "--frames", 200, 1);
-  const auto seed = static_cast<std::uint64_t>(integerFlag(args, "--seed", 1, 0));
+  const long frames = args.getInteger("--frames", 200, 1);
+  const auto seed = static_cast<std::uint64_t>(args.getInteger("--seed", 1, 0));
   applyConfig(args, table);
   for (const auto& [key, v] : {std::pair<const char*, double>{"walk.frame_period_s", walk_params.frame_period_s},
                                {"walk.lookahead_s", walk_params.lookahead_s}})

@@ -18,6 +18,8 @@ const char* kUsage =
     "  world render WORLD --out FILE.png    top-down picture of the ground truth\n"
     "  mapping-bench --world WORLD [--config FILE] [--set k=v]... --out DIR\n"
     "                                          local map vs OctoMap on the same frames (JSON)\n"
+    "  query-bench --world WORLD --planners hitmap,PRM,RRT,... [--time S] [--runs N] --out DIR\n"
+    "                                          HiTMap backtrace vs OMPL planners in an explored map (JSON)\n"
     "  snapshot --world WORLD --pose X,Y,YAW [--config FILE] [--set k=v]... --out DIR\n"
     "                                          one sensing, the local map layers as PNG and JSON\n"
     "WORLD is a file (.world/.sdf, .yaml, .map, .pcd, .bt) or scene:NAME, optionally followed by\n"
@@ -28,7 +30,8 @@ const char* kUsage =
 int main(int argc, char** argv) {
   using namespace hitmap::cli;
   const std::map<std::string, Command> commands = {{"world", &worldCommand}, {"snapshot", &snapshotCommand},
-                                                     {"mapping-bench", &mappingBenchCommand}};
+                                                     {"mapping-bench", &mappingBenchCommand},
+                                                     {"query-bench", &queryBenchCommand}};
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "--help" || args[0] == "-h") {
     std::cout << kUsage;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <string>
 
 #include "hitmap/common/Error.h"
 #include "hitmap/common/Timer.h"
@@ -67,13 +68,16 @@ void GlobalCostmap::update(const PlannerInput& in, const std::vector<Vec2>& cove
   std::int64_t y0 = static_cast<std::int64_t>(std::floor((want.min_y - m) / res));
   std::int64_t x1 = static_cast<std::int64_t>(std::ceil((want.max_x + m) / res));
   std::int64_t y1 = static_cast<std::int64_t>(std::ceil((want.max_y + m) / res));
-  if (window_.size > 0) {
-    x0 = std::min(x0, window_x0_);
-    y0 = std::min(y0, window_y0_);
-    x1 = std::max(x1, window_x0_ + window_.size);
-    y1 = std::max(y1, window_y0_ + window_.size);
-  }
   const std::int64_t g = params_.grow_cells;
+  if (window_.size > 0) {
+    // Keep the window while what it must cover fits; else grow with g cells of slack on each side that overflowed
+    // (keeping the old far corners instead made the square grow by g every frame that one new row was seen).
+    const std::int64_t wx1 = window_x0_ + window_.size, wy1 = window_y0_ + window_.size;
+    x0 = x0 < window_x0_ ? x0 - g : window_x0_;
+    y0 = y0 < window_y0_ ? y0 - g : window_y0_;
+    x1 = x1 > wx1 ? x1 + g : wx1;
+    y1 = y1 > wy1 ? y1 + g : wy1;
+  }
   const std::int64_t size = (std::max(x1 - x0, y1 - y0) + g - 1) / g * g;
   if (size > 20000) throw Error("GlobalCostmap: the explored area needs a window of " + std::to_string(size) +
                                 " cells per side (at most 20000)");
@@ -97,6 +101,21 @@ void GlobalCostmap::update(const PlannerInput& in, const std::vector<Vec2>& cove
 std::size_t GlobalCostmap::memoryBytes() const {
   return elevation_.memoryBytes() + traversability_.memoryBytes() + inflation_.memoryBytes() + detector_.memoryBytes() +
          occupancy_.memoryBytes() + frontiers_.memoryBytes() + (heights_.capacity() + variances_.capacity()) * sizeof(float);
+}
+
+GlobalCostmap& updateGlobalCostmap(std::unique_ptr<GlobalCostmap>& costmap, const PlannerInput& in,
+                                   const char* planner, PlannerTimes& times,
+                                   const std::function<void(GlobalCostmap::Params&)>& configure) {
+  if (in.map == nullptr) throw Error(std::string(planner) + ": no map in the planner input");
+  if (!costmap) {
+    GlobalCostmap::Params p = GlobalCostmap::fromLocal(in.map->params().mapper);
+    if (configure) configure(p);
+    costmap = std::make_unique<GlobalCostmap>(p);
+  }
+  costmap->update(in, {in.goal_O});
+  times.map_ms = costmap->lastUpdateMs();
+  times.correction_ms = costmap->lastCorrectionMs();
+  return *costmap;
 }
 
 }  // namespace hitmap::planners

@@ -2,6 +2,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <vector>
 
 #include "hitmap/common/Types.h"
@@ -78,5 +80,12 @@ class GlobalCostmap {
   double update_ms_ = 0.0, correction_ms_ = 0.0;
   bool corrected_ = false;
 };
+
+// What the baselines' step() starts with: makes `costmap` on the first frame from the shared local map's parameters
+// (`configure`, when given, adjusts them), fuses the frame with the goal inside the window, and records the update's
+// times in `times`. Throws hitmap::Error naming `planner` when the input has no map.
+GlobalCostmap& updateGlobalCostmap(std::unique_ptr<GlobalCostmap>& costmap, const PlannerInput& input,
+                                   const char* planner, PlannerTimes& times,
+                                   const std::function<void(GlobalCostmap::Params&)>& configure = nullptr);
 
 }  // namespace hitmap::planners

@@ -153,7 +153,10 @@ PurePursuitController::Command PurePursuitController::compute(const Pose2& T_O_B
         alpha = a;
         return turnOnTheSpot(Status::Following);
       }
-      continue;  // a nearer point far off the heading: not a way round the corner
+      // A nearer point far off the heading: not a way round the corner, but the way to turn if all are blocked
+      // (keeping the full lookahead's angle here flips the blocked turn as the heading crosses it).
+      alpha = a;
+      continue;
     }
     alpha = a;
 

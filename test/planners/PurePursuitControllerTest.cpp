@@ -29,6 +29,8 @@ hitmap::map::OccupancyGrid window(F classOf) {
 struct Episode {
   std::vector<Pose2> poses;
   Status last = Status::NoPath;
+  bool cut = false;  // the last command's path was cut before space the map cannot vouch for
+  Vec2 cut_at = Vec2::Zero();
   int frames = 0;
 };
 
@@ -40,6 +42,8 @@ Episode drive(const PurePursuitController& c, Pose2 pose, const std::vector<Vec2
   for (; e.frames < max_frames; ++e.frames) {
     const auto cmd = c.compute(pose, path, map);
     e.last = cmd.status;
+    e.cut = cmd.cut;
+    e.cut_at = cmd.cut_at_O;
     if (cmd.status == Status::Reached) break;
     EXPECT_LE(std::abs(cmd.v_mps), c.params().max_linear_mps + 1e-12);
     EXPECT_LE(std::abs(cmd.w_rps), c.params().max_angular_rps + 1e-12);
@@ -90,10 +94,28 @@ TEST(PurePursuitController, TurnsOnTheSpotWhenThePathIsBehind) {
   EXPECT_EQ(e.last, Status::Reached);
 }
 
-TEST(PurePursuitController, RefusesToDriveIntoAnObstacleAndSaysBlocked) {
-  // A wall across x = 1 m: the path runs straight through it.
+TEST(PurePursuitController, CutsAPathThroughAnObstacleAndStopsShortOfIt) {
+  // A wall across x = 1 m: the path runs straight through it. The cautious controller cuts the path where it
+  // leaves free space (the inflated wall), drives to the cut and reports Reached with `cut` set.
   const auto map = window([](int gx, int) { return gx == 10 ? CellClass::NonTraversable : CellClass::Traversable; });
   const PurePursuitController c(PurePursuitController::Params{});
+  const Episode e = drive(c, Pose2(0.0, 0.0, 0.0), {{0.0, 0.0}, {3.0, 0.0}}, map, 40);
+  EXPECT_EQ(e.last, Status::Reached);
+  EXPECT_TRUE(e.cut);
+  // The cut lies before the wall's inflated margin (the wall cell starts at 1.0 m, the robot radius is 0.2 m).
+  EXPECT_LT(e.cut_at.x(), 1.0 - 0.2 + 1e-9);
+  EXPECT_GT(e.cut_at.x(), 0.5);
+  for (const Pose2& p : e.poses) EXPECT_TRUE(map.isFree(p.translation())) << p.x;
+  EXPECT_LT(e.poses.back().x, 1.0 - 0.2);
+  EXPECT_GT(e.poses.back().x, 0.3);
+}
+
+TEST(PurePursuitController, RefusesToDriveIntoAnObstacleAndSaysBlockedWithoutCutting) {
+  // The same wall with the cut off (strict mask everywhere): the clearance check alone stops the robot.
+  const auto map = window([](int gx, int) { return gx == 10 ? CellClass::NonTraversable : CellClass::Traversable; });
+  PurePursuitController::Params params;
+  params.cautious = false;
+  const PurePursuitController c(params);
   const Episode e = drive(c, Pose2(0.0, 0.0, 0.0), {{0.0, 0.0}, {3.0, 0.0}}, map, 40);
   EXPECT_EQ(e.last, Status::Blocked);
   for (const Pose2& p : e.poses) EXPECT_TRUE(map.isFree(p.translation())) << p.x;
