@@ -5,6 +5,8 @@
 #include <cmath>
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "hitmap/common/Error.h"
 #include "hitmap/world/WorldLoader.h"
@@ -142,4 +144,102 @@ TEST(Episode, RefusesAGoalOffTheMapAStartInAnObstacleAndBadParams) {
   bad.frame_period_s = 0.0;
   EXPECT_NE(message(Pose2(7.5, 4.5, 0.0), Vec2(7.5, 6.0), bad).find("frame_period_s"), std::string::npos);
   EXPECT_EQ(agent.calls, 0);
+}
+
+namespace {
+
+// Drives a script of (v, w, frames) legs, then stops.
+struct Leg {
+  double v_mps, w_rps;
+  int frames;
+};
+
+class LegAgent : public hitmap::sim::Agent {
+ public:
+  explicit LegAgent(std::vector<Leg> legs) : legs_(std::move(legs)) {}
+  AgentCommand step(const AgentInput&) override {
+    while (leg_ < legs_.size() && done_ >= legs_[leg_].frames) {
+      ++leg_;
+      done_ = 0;
+    }
+    if (leg_ >= legs_.size()) return AgentCommand{};
+    ++done_;
+    return AgentCommand{legs_[leg_].v_mps, legs_[leg_].w_rps, false};
+  }
+
+ private:
+  std::vector<Leg> legs_;
+  std::size_t leg_ = 0;
+  int done_ = 0;
+};
+
+// Flat open ground, 20 x 20 m around the origin.
+const hitmap::world::World& flat() {
+  static const hitmap::world::World w("flat", "test:flat", -10.0, -10.0, 400, 400, 0.05);
+  return w;
+}
+
+// Runs the legs from the origin heading +x (0.5 s frames: 0.2 m/s is 0.1 m a frame), goal out of reach.
+hitmap::sim::EpisodeResult drive(const std::vector<Leg>& legs) {
+  int frames = 0;
+  for (const Leg& l : legs) frames += l.frames;
+  EpisodeParams p;
+  p.max_frames = frames;
+  LegAgent agent(legs);
+  return hitmap::sim::runEpisode(flat(), Pose2(0.0, 0.0, 0.0), Vec2(9.0, 9.0), agent, p);
+}
+
+// 180 degrees on the spot in four frames (pi / 2 rad/s for 2 s).
+const Leg kUTurn{0.0, M_PI / 2, 4};
+
+}  // namespace
+
+TEST(HeadingReversals, AStraightRunHasNone) {
+  const auto r = drive({{0.2, 0.0, 60}});
+  EXPECT_NEAR(r.path_length_m, 6.0, 1e-9);
+  EXPECT_EQ(r.heading_reversals, 0);
+  EXPECT_EQ(r.reversals, 0);
+}
+
+TEST(HeadingReversals, OneUTurnOnTheSpotCountsOnce) {
+  // Out 3 m, turn on the spot (no samples), back 3 m. Samples every 0.1 m over 6 m; the chord direction at s
+  // first differs by more than 120 deg from the one at s + 1 m at s = 1.8 m (chord 2.8 -> 3.3 m points back),
+  // then 1 m is skipped: nothing more. v never changes sign, so the old count stays 0.
+  const auto r = drive({{0.2, 0.0, 30}, kUTurn, {0.2, 0.0, 30}});
+  EXPECT_NEAR(r.path_length_m, 6.0, 1e-9);
+  EXPECT_NEAR(r.trajectory.back().x, 0.0, 1e-6);
+  EXPECT_EQ(r.heading_reversals, 1);
+  EXPECT_EQ(r.reversals, 0);
+}
+
+TEST(HeadingReversals, OutAndBackTwiceCountsThree) {
+  // Out, back, out, back (3 m legs): the direction reverses at 3, 6 and 9 m of path, each counted once
+  // (at s = 1.8, 4.8 and 7.8 m, each followed by a 1 m skip).
+  const auto r = drive({{0.2, 0.0, 30}, kUTurn, {0.2, 0.0, 30}, kUTurn, {0.2, 0.0, 30}, kUTurn, {0.2, 0.0, 30}});
+  EXPECT_NEAR(r.path_length_m, 12.0, 1e-9);
+  EXPECT_EQ(r.heading_reversals, 3);
+}
+
+TEST(HeadingReversals, ACircleOfOneMetreIsNotAReversal) {
+  // v = 0.2 m/s, w = 0.2 rad/s: radius 1 m; 63 frames = 6.3 m, one lap. Over 1 m of arc the chord direction
+  // turns by 1 rad (57 deg) < 120 deg: no reversal anywhere on the circle.
+  const auto r = drive({{0.2, 0.2, 63}});
+  EXPECT_NEAR(r.path_length_m, 6.3, 1e-9);
+  EXPECT_NEAR(r.trajectory[31].translation().norm(), 2.0, 0.01);  // half a lap: across the circle
+  EXPECT_EQ(r.heading_reversals, 0);
+}
+
+TEST(HeadingReversals, TurningOnTheSpotAddsNothingAndATightCircleCounts) {
+  EXPECT_EQ(drive({{0.0, 1.5, 20}}).heading_reversals, 0);
+  EXPECT_EQ(hitmap::sim::headingReversals({}), 0);
+  EXPECT_EQ(hitmap::sim::headingReversals({Pose2(1.0, 1.0, 0.0)}), 0);
+  // A circle of radius 0.25 m (1.57 m a lap) turns 4 rad over 1 m: a reversal every skip (1 m) plus the
+  // comparison window: on 5 laps (7.85 m, 79 samples) the counts fall at s = 0, 1.0, ..., 6.0 m (the last
+  // start with a direction 1 m + 0.5 m ahead is 6.3 m): 7 reversals.
+  std::vector<Pose2> circle;
+  for (int i = 0; i <= 5 * 360; ++i) {
+    const double a = i * M_PI / 180.0;
+    circle.emplace_back(0.25 * std::sin(a), 0.25 - 0.25 * std::cos(a), a);
+  }
+  EXPECT_EQ(hitmap::sim::headingReversals(circle), 7);
 }
