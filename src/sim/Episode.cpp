@@ -1,5 +1,6 @@
 #include "hitmap/sim/Episode.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -27,10 +28,70 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw Error("episode: " + what);
 }
 
+// The loop of runEpisode() without the reversal count (filled in from the trajectory afterwards).
+EpisodeResult runLoop(const world::World& world, const Pose2& start_W, const Vec2& goal_W, Agent& agent,
+                      const EpisodeParams& p);
+
 }  // namespace
+
+int headingReversals(const std::vector<Pose2>& path) {
+  constexpr double kSampleM = 0.1;
+  constexpr int kChord = 5;    // 0.5 m
+  constexpr int kCompare = 10;  // 1.0 m, also the skip after a reversal
+  const double cos_limit = std::cos(120.0 * M_PI / 180.0);
+  // Positions without repeats (turning on the spot) and their arc lengths.
+  std::vector<Vec2> points;
+  std::vector<double> arc;
+  for (const Pose2& pose : path) {
+    const Vec2 q = pose.translation();
+    if (!points.empty() && (q - points.back()).norm() <= 1e-12) continue;
+    arc.push_back(points.empty() ? 0.0 : arc.back() + (q - points.back()).norm());
+    points.push_back(q);
+  }
+  if (points.size() < 2) return 0;
+  // Samples every kSampleM of arc length (index math on integers so the 0.5 / 1.0 m offsets are exact).
+  std::vector<Vec2> samples;
+  std::size_t seg = 0;
+  for (int k = 0;; ++k) {
+    const double s = k * kSampleM;
+    if (s > arc.back() + 1e-9) break;
+    while (seg + 2 < points.size() && arc[seg + 1] < s) ++seg;
+    const double len = arc[seg + 1] - arc[seg];
+    const double t = len > 0.0 ? std::clamp((s - arc[seg]) / len, 0.0, 1.0) : 0.0;
+    samples.push_back(points[seg] + t * (points[seg + 1] - points[seg]));
+  }
+  const int n = static_cast<int>(samples.size());
+  auto direction = [&](int k, Vec2& d) {
+    d = samples[static_cast<std::size_t>(k + kChord)] - samples[static_cast<std::size_t>(k)];
+    const double len = d.norm();
+    if (len < 1e-6) return false;  // the chord's ends meet (the tip of a U-turn): no direction
+    d /= len;
+    return true;
+  };
+  int count = 0;
+  for (int k = 0; k + kCompare + kChord < n;) {
+    Vec2 a, b;
+    if (direction(k, a) && direction(k + kCompare, b) && a.dot(b) < cos_limit) {
+      ++count;
+      k += kCompare;
+    } else {
+      ++k;
+    }
+  }
+  return count;
+}
 
 EpisodeResult runEpisode(const world::World& world, const Pose2& start_W, const Vec2& goal_W, Agent& agent,
                          const EpisodeParams& p) {
+  EpisodeResult r = runLoop(world, start_W, goal_W, agent, p);
+  r.heading_reversals = headingReversals(r.trajectory);
+  return r;
+}
+
+namespace {
+
+EpisodeResult runLoop(const world::World& world, const Pose2& start_W, const Vec2& goal_W, Agent& agent,
+                      const EpisodeParams& p) {
   require(std::isfinite(p.frame_period_s) && p.frame_period_s > 0.0, "frame_period_s must be finite and > 0");
   require(p.max_frames >= 1, "max_frames must be >= 1");
   require(std::isfinite(p.goal_tolerance_m) && p.goal_tolerance_m > 0.0, "goal_tolerance_m must be finite and > 0");
@@ -109,6 +170,7 @@ EpisodeResult runEpisode(const world::World& world, const Pose2& start_W, const 
     const DiffDriveRobot::MoveResult m = robot.move(cmd.v_mps, cmd.w_rps, p.frame_period_s);
     odometry.update(m.delta);
     r.path_length_m += m.distance_m;
+    r.move_lengths_m.push_back(m.distance_m);
     r.trajectory.push_back(robot.pose());
     if (m.collided) {
       r.frames = f + 1;
@@ -119,5 +181,7 @@ EpisodeResult runEpisode(const world::World& world, const Pose2& start_W, const 
     }
   }
 }
+
+}  // namespace
 
 }  // namespace hitmap::sim

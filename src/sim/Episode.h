@@ -80,9 +80,20 @@ struct EpisodeResult {
   double time_s = 0.0;
   double path_length_m = 0.0;
   int reversals = 0;              // sign changes of the commanded linear velocity (ignoring stops)
+  int heading_reversals = 0;      // the paper's back-and-forth: headingReversals(trajectory)
   double final_distance_m = 0.0;  // true distance to the goal at the end
   std::vector<Pose2> trajectory;  // true poses, one per frame, the start first
+  std::vector<double> move_lengths_m;  // arc length driven by each move: trajectory[i] -> trajectory[i + 1]
 };
+
+// How often the direction of travel reverses along a path (the paper's back-and-forth). The robot never backs
+// up, so this looks at where it goes, not at the sign of v: the path's positions are resampled by arc length
+// every 0.1 m; the travel direction at s is the chord from the point at s to the point at s + 0.5 m; a reversal
+// is counted where the directions at s and at s + 1.0 m differ by more than 120 degrees, and counting then
+// skips 1.0 m of path, so one U-turn counts once. Turning on the spot does not move: it adds no samples.
+// A circle of radius r turns the direction by 1/r rad per metre: it counts only when r < 1 / (2 pi / 3), about
+// 0.48 m (a circle of 1 m counts 0). Out 3 m and back 3 m counts 1, out-back-out-back counts 3.
+int headingReversals(const std::vector<Pose2>& path);
 
 // Throws hitmap::Error for bad parameters, a start in collision or off the map, or a goal off the map.
 EpisodeResult runEpisode(const world::World& world, const Pose2& start_W, const Vec2& goal_W, Agent& agent,
