@@ -59,3 +59,4 @@ frontiers:
   window_edge_is_frontier: false         # cells beyond the window edge count as unknown
 initial_ground_radius_m: 0.0             # unknown cells this near the first pose are assumed ground (0: off)
 initial_ground_sigma_m: 0.02             # standard deviation of that assumed ground
+remember_seen: true                      # cells the rolling window forgot make no frontier (map::SeenMask)

@@ -55,7 +55,7 @@ std::size_t FrontierResult::memoryBytes() const {
 
 FrontierDetector::FrontierDetector(const Params& params) : params_(validated(params)) {}
 
-std::size_t FrontierDetector::memoryBytes() const { return sizeof(*this) + queue_.capacity() * sizeof(std::uint32_t); }
+std::size_t FrontierDetector::memoryBytes() const { return sizeof(*this) + queue_.capacity() * sizeof(std::uint32_t) + unknown_.capacity(); }
 
 FrontierStart FrontierDetector::findStart(const WindowGrid& grid, const std::uint8_t* cls, const std::uint8_t* free,
                                           int robot_ix, int robot_iy, std::uint32_t& start_cell) const {
@@ -87,7 +87,7 @@ FrontierStart FrontierDetector::findStart(const WindowGrid& grid, const std::uin
 
 void FrontierDetector::update(const WindowGrid& grid, const std::vector<CellClass>& classes,
                               const std::vector<std::uint8_t>& free_mask, int robot_ix, int robot_iy,
-                              FrontierResult& out) {
+                              FrontierResult& out, const std::vector<std::uint8_t>* seen_before) {
   const int s = grid.size;
   if (s <= 0 || s > kMaxWindowCells)
     throw Error("FrontierDetector: window size must be in [1, " + std::to_string(kMaxWindowCells) + "] cells, got " +
@@ -102,6 +102,9 @@ void FrontierDetector::update(const WindowGrid& grid, const std::vector<CellClas
                 std::to_string(n));
   if (free_mask.size() != n)
     throw Error("FrontierDetector: the free mask has " + std::to_string(free_mask.size()) + " cells, the " + window +
+                " " + std::to_string(n));
+  if (seen_before != nullptr && seen_before->size() != n)
+    throw Error("FrontierDetector: seen_before has " + std::to_string(seen_before->size()) + " cells, the " + window +
                 " " + std::to_string(n));
   if (!grid.isInside(robot_ix, robot_iy))
     throw Error("FrontierDetector: robot cell (" + std::to_string(robot_ix) + ", " + std::to_string(robot_iy) +
@@ -123,6 +126,10 @@ void FrontierDetector::update(const WindowGrid& grid, const std::vector<CellClas
 
   const auto* cls = reinterpret_cast<const std::uint8_t*>(classes.data());
   const std::uint8_t* free = free_mask.data();
+  unknown_.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    unknown_[i] = cls[i] == kUnknown && (seen_before == nullptr || (*seen_before)[i] == 0) ? 1 : 0;
+  const std::uint8_t* unknown = unknown_.data();
   std::uint32_t start = 0;
   out.start = findStart(grid, cls, free, robot_ix, robot_iy, start);
   if (out.start == FrontierStart::None) return;
@@ -145,14 +152,13 @@ void FrontierDetector::update(const WindowGrid& grid, const std::vector<CellClas
     const bool interior = ix > 0 && iy > 0 && ix < s - 1 && iy < s - 1;
     bool frontier = false;
     if (interior) {
-      const std::uint8_t* c = cls + i;
-      frontier = c[-1] == kUnknown || c[1] == kUnknown || c[-row] == kUnknown || c[row] == kUnknown ||
-                 c[-row - 1] == kUnknown || c[-row + 1] == kUnknown || c[row - 1] == kUnknown || c[row + 1] == kUnknown;
+      const std::uint8_t* u = unknown + i;
+      frontier = (u[-1] | u[1] | u[-row] | u[row] | u[-row - 1] | u[-row + 1] | u[row - 1] | u[row + 1]) != 0;
     } else {
       for (int dy = -1; dy <= 1 && !frontier; ++dy) {
         for (int dx = -1; dx <= 1 && !frontier; ++dx) {
           if (dx == 0 && dy == 0) continue;
-          frontier = grid.isInside(ix + dx, iy + dy) ? cls[i + dy * row + dx] == kUnknown : edge_is_frontier;
+          frontier = grid.isInside(ix + dx, iy + dy) ? unknown[i + dy * row + dx] != 0 : edge_is_frontier;
         }
       }
     }

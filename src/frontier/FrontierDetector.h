@@ -87,9 +87,12 @@ class FrontierDetector {
   const Params& params() const { return params_; }
 
   // classes and free in window order (free: map::Inflation::freeMask()); (robot_ix, robot_iy) the robot's
-  // cell, inside the window. Throws hitmap::Error on size mismatches, a bad grid or a robot outside the window.
+  // cell, inside the window. seen_before (optional, window order): Unknown cells set there were known once and
+  // forgotten by the rolling window (map::SeenMask); they make no frontier. Throws hitmap::Error on size
+  // mismatches, a bad grid or a robot outside the window.
   void update(const map::WindowGrid& grid, const std::vector<map::CellClass>& classes,
-              const std::vector<std::uint8_t>& free, int robot_ix, int robot_iy, FrontierResult& out);
+              const std::vector<std::uint8_t>& free, int robot_ix, int robot_iy, FrontierResult& out,
+              const std::vector<std::uint8_t>* seen_before = nullptr);
 
   std::size_t memoryBytes() const;
 
@@ -99,6 +102,7 @@ class FrontierDetector {
                           int robot_iy, std::uint32_t& start_cell) const;
 
   Params params_;
+  std::vector<std::uint8_t> unknown_;  // 1: an Unknown cell that makes a frontier
   std::vector<std::uint32_t> queue_;  // BFS queue of the wave, then of the clustering
 };
 

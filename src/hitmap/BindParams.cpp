@@ -14,6 +14,7 @@ void bindParams(io::ParamTable& table, const std::string& prefix, LocalMapper::P
   frontier::bindParams(table, io::ParamTable::join(prefix, "frontiers"), p.frontiers);
   HITMAP_PARAM(table, prefix, p, initial_ground_radius_m, "unknown cells this near the first pose are assumed ground (0: off)");
   HITMAP_PARAM(table, prefix, p, initial_ground_sigma_m, "standard deviation of that assumed ground");
+  HITMAP_PARAM(table, prefix, p, remember_seen, "cells the rolling window forgot make no frontier (map::SeenMask)");
 }
 
 void bindParams(io::ParamTable& table, const std::string& prefix, HiTMap::Params& p) {

@@ -89,6 +89,7 @@ HiTMapMemory HiTMap::memory() const {
   m.roadmap = roadmap_.memoryBytes();
   m.local_area = local_area_.memoryBytes();
   m.topology = topology_.memoryBytes();
+  m.seen = mapper_.seen().memoryBytes();
   return m;
 }
 

@@ -27,14 +27,14 @@ struct LoopCandidate {
 };
 
 // Bytes per layer. active: what a frame touches (the rolling layers, the live roadmap and the local area);
-// stored: what grows with the explored area (submaps, topology, pose graph).
+// stored: what grows with the explored area (submaps, topology, pose graph; the seen mask, 1 bit per cell ever known).
 struct HiTMapMemory {
   std::size_t elevation = 0, traversability = 0, inflation = 0, frontiers = 0, occupancy = 0, roadmap = 0,
-              local_area = 0, topology = 0;
+              local_area = 0, topology = 0, seen = 0;
   std::size_t active() const {
     return elevation + traversability + inflation + frontiers + occupancy + roadmap + local_area;
   }
-  std::size_t total() const { return active() + topology; }
+  std::size_t total() const { return active() + topology + seen; }
 };
 
 // What one HiTMap::update() did, with its per-stage wall times (milliseconds).

@@ -45,7 +45,14 @@ LocalMappingTimes LocalMapper::update(const pcl::PointCloud<pcl::PointXYZ>& clou
 
   stage.reset();
   if (!grid.cellOf(T_O_B.translation(), robot_ix_, robot_iy_)) robot_ix_ = robot_iy_ = grid.size / 2;
-  detector_.update(grid, traversability_.classes(), inflation_.freeMask(), robot_ix_, robot_iy_, frontiers_);
+  if (params_.remember_seen) {
+    seen_.unroll(grid, seen_before_);
+    detector_.update(grid, traversability_.classes(), inflation_.freeMask(), robot_ix_, robot_iy_, frontiers_,
+                     &seen_before_);
+    seen_.mark(grid, traversability_.classes());
+  } else {
+    detector_.update(grid, traversability_.classes(), inflation_.freeMask(), robot_ix_, robot_iy_, frontiers_);
+  }
   times.frontiers_ms = stage.elapsedMs();
   times.total_ms = total.elapsedMs();
   return times;
@@ -54,7 +61,7 @@ LocalMappingTimes LocalMapper::update(const pcl::PointCloud<pcl::PointXYZ>& clou
 std::size_t LocalMapper::memoryBytes() const {
   return elevation_.memoryBytes() + traversability_.memoryBytes() + inflation_.memoryBytes() +
          detector_.memoryBytes() + frontiers_.memoryBytes() + (heights_.capacity() + variances_.capacity()) * sizeof(float) +
-         vertical_.capacity() + looked_over_.capacity();
+         vertical_.capacity() + looked_over_.capacity() + seen_before_.capacity();
 }
 
 }  // namespace hitmap

@@ -9,6 +9,7 @@
 #include "hitmap/frontier/FrontierDetector.h"
 #include "hitmap/map/Inflation.h"
 #include "hitmap/map/LocalElevationMap.h"
+#include "hitmap/map/SeenMask.h"
 #include "hitmap/map/Traversability.h"
 
 namespace hitmap {
@@ -40,6 +41,9 @@ class LocalMapper {
     // nearer than its minimum range. 0: off.
     double initial_ground_radius_m = 0.0;
     double initial_ground_sigma_m = 0.02;  // the assumed ground's standard deviation
+    // Remember which cells were ever known (map::SeenMask) so that cells the rolling window forgot make no
+    // frontier. false: every Unknown cell in the window does (the window alone, as GEM's local map).
+    bool remember_seen = true;
   };
 
   explicit LocalMapper(const Params& params);
@@ -56,10 +60,15 @@ class LocalMapper {
   const map::IntegrationStats& lastIntegration() const { return last_integration_; }
   // The elevation map's looked-over flags in window order (for OccupancyGrid::free_cautious).
   const std::vector<std::uint8_t>& lookedOver() const { return looked_over_; }
+  // The cells ever known (remember_seen), and of those the window's, as of this update's frontier detection.
+  const map::SeenMask& seen() const { return seen_; }
+  const std::vector<std::uint8_t>& seenBefore() const { return seen_before_; }
   // Window cell of the robot at the last update.
   int robotIx() const { return robot_ix_; }
   int robotIy() const { return robot_iy_; }
 
+  // The window's layers and buffers: fixed after the first update. The seen mask, which grows with the explored
+  // area, is not counted here (seen().memoryBytes(); HiTMapMemory::seen).
   std::size_t memoryBytes() const;
 
  private:
@@ -71,7 +80,8 @@ class LocalMapper {
   frontier::FrontierResult frontiers_;
   map::IntegrationStats last_integration_;
   std::vector<float> heights_, variances_;
-  std::vector<std::uint8_t> vertical_, looked_over_;
+  std::vector<std::uint8_t> vertical_, looked_over_, seen_before_;
+  map::SeenMask seen_;
   int robot_ix_ = 0, robot_iy_ = 0;
   bool first_update_ = true;
 };

@@ -435,6 +435,32 @@ TEST(FrontierDetector, AnAllKnownMapHasNoFrontiersUnlessTheWindowEdgeCounts) {
   expectMatches(g, r, bruteForce(g, classes, inflation.freeMask(), 10, 20, params(3, true)));
 }
 
+TEST(FrontierDetector, UnknownCellsSeenBeforeMakeNoFrontier) {
+  // A known 20 x 40 strip beside an unknown one; half of the unknown strip's rows were known once (forgotten).
+  const WindowGrid g = window(40, 0.1);
+  std::vector<CellClass> classes(g.cellCount(), CellClass::Unknown);
+  std::vector<std::uint8_t> seen(g.cellCount(), 0);
+  for (int iy = 0; iy < 40; ++iy)
+    for (int ix = 0; ix < 40; ++ix) {
+      if (ix < 20) classes[g.index(ix, iy)] = CellClass::Traversable;
+      else if (iy < 20) seen[g.index(ix, iy)] = 1;
+    }
+  const auto free = traversableMask(classes);
+  FrontierDetector detector(params(3));
+  FrontierResult all, fresh;
+  detector.update(g, classes, free, 5, 20, all);
+  detector.update(g, classes, free, 5, 20, fresh, &seen);
+  // Without the mask: the whole column ix = 19 borders unknown cells. With it: only the rows that see a never-known
+  // neighbour (iy >= 19: row 19's diagonal neighbour (20, 20) was never known).
+  EXPECT_EQ(all.frontier_count, 40u);
+  EXPECT_EQ(fresh.frontier_count, 21u);
+  for (int iy = 0; iy < 40; ++iy) EXPECT_EQ(fresh.isFrontier(g.index(19, iy)), iy >= 19) << "row " << iy;
+  EXPECT_EQ(fresh.reached_count, all.reached_count);  // the wave is the same
+  std::vector<std::uint8_t> short_mask(10, 0);
+  expectContains(errorOf([&] { detector.update(g, classes, free, 5, 20, fresh, &short_mask); }),
+                 {"FrontierDetector: seen_before has 10 cells, the 40 x 40 window 1600"});
+}
+
 TEST(FrontierDetector, AnEmptyMapGivesOneFrontierCellAndNoCluster) {
   // Nothing seen but the robot's own cell: it is the only frontier cell, a cluster of 1, dropped at the
   // default minimum size; kept with min_cluster_cells 1.

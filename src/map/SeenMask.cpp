@@ -1,0 +1,95 @@
+#include "hitmap/map/SeenMask.h"
+
+#include <cmath>
+#include <string>
+
+#include "hitmap/common/Error.h"
+
+namespace hitmap::map {
+
+namespace {
+
+// The window's cell (0, 0) in global cell coordinates.
+void originCell(const WindowGrid& g, std::int64_t& gx0, std::int64_t& gy0) {
+  gx0 = static_cast<std::int64_t>(std::llround(g.origin_O.x() / g.resolution_m));
+  gy0 = static_cast<std::int64_t>(std::llround(g.origin_O.y() / g.resolution_m));
+}
+
+}  // namespace
+
+void SeenMask::checkResolution(const WindowGrid& g) {
+  if (!(g.resolution_m > 0.0) || !std::isfinite(g.resolution_m))
+    throw Error("SeenMask: the window's resolution must be finite and > 0");
+  if (resolution_m_ == 0.0) resolution_m_ = g.resolution_m;
+  if (g.resolution_m != resolution_m_)
+    throw Error("SeenMask: the window's resolution changed from " + std::to_string(resolution_m_) + " to " +
+                std::to_string(g.resolution_m) + " m; clear() first");
+}
+
+void SeenMask::mark(const WindowGrid& g, const std::vector<CellClass>& classes) {
+  if (classes.size() != g.cellCount())
+    throw Error("SeenMask: " + std::to_string(classes.size()) + " classes for a window of " +
+                std::to_string(g.cellCount()) + " cells");
+  checkResolution(g);
+  std::int64_t gx0 = 0, gy0 = 0;
+  originCell(g, gx0, gy0);
+  for (int iy = 0; iy < g.size; ++iy) {
+    const std::int64_t gy = gy0 + iy;
+    Tile* tile = nullptr;
+    std::int64_t tile_x = 0;
+    for (int ix = 0; ix < g.size; ++ix) {
+      if (classes[g.index(ix, iy)] == CellClass::Unknown) continue;
+      const std::int64_t gx = gx0 + ix;
+      const std::int64_t tx = gx >> kTileBits;
+      if (tile == nullptr || tx != tile_x) {
+        Tile& t = tiles_[key(tx, gy >> kTileBits)];
+        if (t.empty()) t.assign(kTile, 0);
+        tile = &t;
+        tile_x = tx;
+      }
+      (*tile)[static_cast<std::size_t>(gy & (kTile - 1))] |= std::uint64_t{1} << (gx & (kTile - 1));
+    }
+  }
+}
+
+bool SeenMask::seen(std::int64_t gx, std::int64_t gy) const {
+  const auto it = tiles_.find(key(gx >> kTileBits, gy >> kTileBits));
+  return it != tiles_.end() && ((it->second[static_cast<std::size_t>(gy & (kTile - 1))] >> (gx & (kTile - 1))) & 1u);
+}
+
+void SeenMask::unroll(const WindowGrid& g, std::vector<std::uint8_t>& out) const {
+  out.assign(g.cellCount(), 0);
+  if (tiles_.empty() || !(g.resolution_m > 0.0)) return;
+  std::int64_t gx0 = 0, gy0 = 0;
+  originCell(g, gx0, gy0);
+  for (int iy = 0; iy < g.size; ++iy) {
+    const std::int64_t gy = gy0 + iy;
+    const Tile* tile = nullptr;
+    std::int64_t tile_x = 0;
+    bool looked_up = false;
+    for (int ix = 0; ix < g.size; ++ix) {
+      const std::int64_t gx = gx0 + ix;
+      const std::int64_t tx = gx >> kTileBits;
+      if (!looked_up || tx != tile_x) {
+        const auto it = tiles_.find(key(tx, gy >> kTileBits));
+        tile = it == tiles_.end() ? nullptr : &it->second;
+        tile_x = tx;
+        looked_up = true;
+      }
+      if (tile && (((*tile)[static_cast<std::size_t>(gy & (kTile - 1))] >> (gx & (kTile - 1))) & 1u))
+        out[g.index(ix, iy)] = 1;
+    }
+  }
+}
+
+void SeenMask::clear() {
+  tiles_.clear();
+  resolution_m_ = 0.0;
+}
+
+std::size_t SeenMask::memoryBytes() const {
+  // A tile's words plus the hash node (key, vector header, next pointer, bucket).
+  return tiles_.size() * (kTile * sizeof(std::uint64_t) + sizeof(std::int64_t) + sizeof(Tile) + 2 * sizeof(void*));
+}
+
+}  // namespace hitmap::map
