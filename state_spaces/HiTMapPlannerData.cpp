@@ -36,9 +36,9 @@ namespace ob = ompl::base;
 
 namespace {
 
-constexpr std::uint8_t kLocalAreaKinds = 4;  // LocalAreaEdgeKind::Live .. Pending
+constexpr std::uint8_t kLocalAreaKinds = 5;  // LocalAreaEdgeKind::Live .. Stitch
 constexpr std::uint8_t kSubmapKinds = 3;     // SubmapEdgeKind::Sequential .. Adjacent
-constexpr const char* kLocalAreaNames[kLocalAreaKinds] = {"live", "submap", "cross", "pending"};
+constexpr const char* kLocalAreaNames[kLocalAreaKinds] = {"live", "submap", "cross", "pending", "stitch"};
 constexpr const char* kSubmapNames[kSubmapKinds] = {"sequential", "loop", "adjacent"};
 
 // PlannerData::clear() in OMPL 1.5.2 keeps its state-to-index map and its start and goal index lists: a cleared
@@ -322,6 +322,7 @@ const char* edgeColour(const std::string& kind) {
   if (kind == "submap") return "gray60";
   if (kind == "cross") return "darkgreen";
   if (kind == "pending") return "orange";
+  if (kind == "stitch") return "gold";
   if (kind == "sequential") return "blue";
   if (kind == "loop") return "red";
   if (kind == "adjacent") return "purple";

@@ -65,6 +65,7 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
     std::uint32_t a, b;
     if (nodeOf(VertexRef{VertexRef::kLive, p.live_uid}, a) && nodeOf(p.frozen, b)) addEdge(a, b, LocalAreaEdgeKind::Pending);
   }
+  if (params_.stitch_live && map != nullptr && !submaps_.empty() && !live_node.empty()) stitch(topology, *map);
 
   // Frontier vertices of the submaps that the merge shows to be known.
   if (params_.clear_known_frontiers && !submaps_.empty()) {
@@ -135,6 +136,41 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
   }
 }
 
+void LocalArea::stitch(const Topology& topology, const map::OccupancyGrid& map) {
+  const auto first = topology.submap(submaps_.front());
+  const double interval = first->cellsPerInterval() * first->resolution();
+  const double reach_m = interval * std::sqrt(2.0) + 1e-6;
+  // Live nodes (a block at the front of nodes_) hashed by interval-sized cells.
+  auto cellOf = [&](const Vec2& p) {
+    return std::make_pair(static_cast<std::int64_t>(std::floor(p.x() / interval)),
+                          static_cast<std::int64_t>(std::floor(p.y() / interval)));
+  };
+  auto code = [](std::int64_t i, std::int64_t j) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(i)) << 32) | static_cast<std::uint32_t>(j);
+  };
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> live;
+  std::uint32_t live_count = 0;
+  while (live_count < nodes_.size() && nodes_[live_count].ref.isLive()) {
+    const auto c = cellOf(nodes_[live_count].position_O);
+    live[code(c.first, c.second)].push_back(live_count);
+    ++live_count;
+  }
+  int ix = 0, iy = 0;
+  for (std::uint32_t n = live_count; n < nodes_.size(); ++n) {
+    const Vec2 p = nodes_[n].position_O;
+    if (!map.grid.cellOf(p, ix, iy)) continue;
+    const auto c = cellOf(p);
+    for (std::int64_t j = c.second - 2; j <= c.second + 2; ++j)
+      for (std::int64_t i = c.first - 2; i <= c.first + 2; ++i) {
+        const auto it = live.find(code(i, j));
+        if (it == live.end()) continue;
+        for (std::uint32_t l : it->second)
+          if ((nodes_[l].position_O - p).norm() <= reach_m && map::segmentIsFree(map, p, nodes_[l].position_O))
+            edges_.push_back({n, l, static_cast<float>((nodes_[l].position_O - p).norm()), LocalAreaEdgeKind::Stitch});
+      }
+  }
+}
+
 int LocalArea::nearestNode(const Vec2& p_O) const {
   int best = -1;
   double best_d = std::numeric_limits<double>::infinity();
@@ -149,8 +185,13 @@ int LocalArea::nearestNode(const Vec2& p_O) const {
 }
 
 std::vector<std::uint32_t> LocalArea::shortestPath(std::uint32_t start, std::uint32_t goal, double* length_m) const {
+  return shortestPath(std::vector<Start>{{start, 0.0}}, goal, length_m);
+}
+
+std::vector<std::uint32_t> LocalArea::shortestPath(const std::vector<Start>& starts, std::uint32_t goal,
+                                                   double* length_m) const {
   std::vector<std::uint32_t> path;
-  if (start >= nodes_.size() || goal >= nodes_.size()) return path;
+  if (goal >= nodes_.size()) return path;
   const std::size_t n = nodes_.size();
   std::vector<double> g(n, std::numeric_limits<double>::infinity());
   std::vector<std::uint32_t> parent(n, std::numeric_limits<std::uint32_t>::max());
@@ -158,8 +199,12 @@ std::vector<std::uint32_t> LocalArea::shortestPath(std::uint32_t start, std::uin
   using Item = std::pair<double, std::uint32_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
   auto h = [&](std::uint32_t v) { return (nodes_[v].position_O - nodes_[goal].position_O).norm(); };
-  g[start] = 0.0;
-  open.push({h(start), start});
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  for (const Start& s : starts)
+    if (s.node < n && s.cost_m < g[s.node]) {
+      g[s.node] = s.cost_m;
+      open.push({s.cost_m + h(s.node), s.node});
+    }
   while (!open.empty()) {
     const std::uint32_t v = open.top().second;
     open.pop();
@@ -178,18 +223,24 @@ std::vector<std::uint32_t> LocalArea::shortestPath(std::uint32_t start, std::uin
     }
   }
   if (!closed[goal]) return path;
-  for (std::uint32_t v = goal; v != start; v = parent[v]) path.push_back(v);
-  path.push_back(start);
+  for (std::uint32_t v = goal; v != kNone; v = parent[v]) path.push_back(v);
   std::reverse(path.begin(), path.end());
   if (length_m != nullptr) *length_m = g[goal];
   return path;
 }
 
 std::vector<std::uint8_t> LocalArea::reachableFrom(std::uint32_t start) const {
+  return reachableFrom(std::vector<Start>{{start, 0.0}});
+}
+
+std::vector<std::uint8_t> LocalArea::reachableFrom(const std::vector<Start>& starts) const {
   std::vector<std::uint8_t> seen(nodes_.size(), 0);
-  if (start >= nodes_.size()) return seen;
-  std::vector<std::uint32_t> queue{start};
-  seen[start] = 1;
+  std::vector<std::uint32_t> queue;
+  for (const Start& s : starts)
+    if (s.node < nodes_.size() && !seen[s.node]) {
+      seen[s.node] = 1;
+      queue.push_back(s.node);
+    }
   for (std::size_t q = 0; q < queue.size(); ++q)
     for (const std::uint32_t* e = incidentBegin(queue[q]); e != incidentEnd(queue[q]); ++e) {
       const LocalAreaEdge& edge = edges_[*e];

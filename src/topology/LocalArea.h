@@ -15,6 +15,7 @@ enum class LocalAreaEdgeKind : std::uint8_t {
   Submap = 1,   // inside one frozen submap
   Cross = 2,    // between vertices of two frozen submaps
   Pending = 3,  // from a frozen vertex to a live one
+  Stitch = 4,   // made by the merge: a frozen vertex in the live window to a live vertex beside it
 };
 
 struct LocalAreaNode {
@@ -39,12 +40,19 @@ struct LocalAreaEdge {
 // known in the local map, or a non-frontier vertex of another submap or of the live roadmap lies within half
 // a lattice diagonal of it.
 //
+// Stitches (Params::stitch_live): see there.
+//
 // Life cycle: a value rebuilt on demand (once per planning step); build() reuses its buffers.
 class LocalArea {
  public:
   struct Params {
     int hops = 1;  // topological neighbours merged (DESIGN: 1)
     bool clear_known_frontiers = true;
+    // Join each frozen vertex inside the live window to the live vertices within a lattice diagonal whose segment
+    // is free on the local map. The roadmap's own joins between a submap and the live roadmap (pending edges)
+    // are lost when the live end is re-placed (its bin's cells changed); without stitches the local area then
+    // falls apart into a frozen and a live graph lying over each other.
+    bool stitch_live = true;
   };
 
   explicit LocalArea(const Params& params);
@@ -64,12 +72,23 @@ class LocalArea {
   int nearestNode(const Vec2& p_O) const;
   // A* over the graph (Euclidean heuristic): node indices from start to goal, empty when unreachable.
   std::vector<std::uint32_t> shortestPath(std::uint32_t start, std::uint32_t goal, double* length_m = nullptr) const;
-  // Nodes reachable from start.
+  // The same from the best of several starts, each with the cost already paid to get to it (the nodes around the
+  // robot with their distances from it): the path begins at the start that makes it shortest in total.
+  struct Start {
+    std::uint32_t node = 0;
+    double cost_m = 0.0;
+  };
+  std::vector<std::uint32_t> shortestPath(const std::vector<Start>& starts, std::uint32_t goal,
+                                          double* length_m = nullptr) const;
+  // Nodes reachable from start (from any of starts).
   std::vector<std::uint8_t> reachableFrom(std::uint32_t start) const;
+  std::vector<std::uint8_t> reachableFrom(const std::vector<Start>& starts) const;
 
   std::size_t memoryBytes() const;
 
  private:
+  void stitch(const Topology& topology, const map::OccupancyGrid& map);
+
   Params params_;
   std::vector<LocalAreaNode> nodes_;
   std::vector<LocalAreaEdge> edges_;

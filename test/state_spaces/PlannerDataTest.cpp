@@ -270,6 +270,7 @@ TEST(PlannerDataExport, TheSceneHasEveryKindOfVertexAndEdge) {
   EXPECT_EQ(s.area.submaps().size(), 3u);  // the loop makes submap 0 a neighbour of the current one
   std::map<LocalAreaEdgeKind, int> kinds;
   for (const auto& e : s.area.edges()) ++kinds[e.kind];
+  // (Stitches need a frozen vertex in the live window away from the pending joins: TopologyTest makes one.)
   for (auto k : {LocalAreaEdgeKind::Live, LocalAreaEdgeKind::Submap, LocalAreaEdgeKind::Cross, LocalAreaEdgeKind::Pending})
     EXPECT_GT(kinds[k], 0) << "no edge of kind " << static_cast<int>(k);
   int live_frontiers = 0, frozen_frontiers = 0;
@@ -415,7 +416,8 @@ TEST(PlannerDataExport, DerivedTagsSurviveCloneAndNameTheirKind) {
 
   const std::vector<std::pair<LocalAreaEdgeKind, const char*>> roadmap = {
       {LocalAreaEdgeKind::Live, "live"}, {LocalAreaEdgeKind::Submap, "submap"},
-      {LocalAreaEdgeKind::Cross, "cross"}, {LocalAreaEdgeKind::Pending, "pending"}};
+      {LocalAreaEdgeKind::Cross, "cross"}, {LocalAreaEdgeKind::Pending, "pending"},
+      {LocalAreaEdgeKind::Stitch, "stitch"}};
   for (const auto& [kind, name] : roadmap) {
     const HiTMapEdge e(kind, 0.42);
     std::unique_ptr<ob::PlannerDataEdge> ec(e.clone());

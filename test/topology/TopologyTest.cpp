@@ -237,6 +237,84 @@ TEST(LocalArea, ClearsFrozenFrontierVerticesThatTheLiveMapShowsKnown) {
   EXPECT_EQ(s.topology.frontierCount(), 1u);
 }
 
+TEST(LocalArea, StitchesFrozenVerticesInTheLiveWindowToTheLiveRoadmap) {
+  // Two frozen vertices with no pending join to the live roadmap (as after their live partners were re-placed):
+  // one inside the live window on free ground, one outside it.
+  Scene s;
+  s.topology.advance(Pose2(), 1, kK, kRes);
+  RoadmapUpdate u;
+  u.leaving_vertices = {vertex(1, 1, 1), vertex(2, 40, 0)};
+  s.topology.freeze(u);
+  s.map = hitmap::test::makeMap(20, kRes, Vec2i(-10, -10), [](int, int) { return CellClass::Traversable; });
+  s.roadmap.update(s.map, nullptr, 2, s.topology.currentId());
+  auto frozenNode = [](const LocalArea& a, std::uint32_t index) {
+    for (std::uint32_t n = 0; n < a.nodes().size(); ++n)
+      if (a.nodes()[n].ref == (VertexRef{0, index})) return n;
+    return static_cast<std::uint32_t>(a.nodes().size());
+  };
+  auto liveNode = [](const LocalArea& a) {
+    for (std::uint32_t n = 0; n < a.nodes().size(); ++n)
+      if (a.nodes()[n].ref.isLive()) return n;
+    return static_cast<std::uint32_t>(a.nodes().size());
+  };
+
+  LocalArea::Params off;
+  off.stitch_live = false;
+  LocalArea unstitched(off);
+  unstitched.build(s.topology, s.roadmap, &s.map);
+  ASSERT_LT(liveNode(unstitched), unstitched.nodes().size());
+  EXPECT_FALSE(unstitched.reachableFrom(liveNode(unstitched))[frozenNode(unstitched, 0)]);
+
+  LocalArea area(LocalArea::Params{});
+  area.build(s.topology, s.roadmap, &s.map);
+  const std::uint32_t inside = frozenNode(area, 0), outside = frozenNode(area, 1);
+  int stitches = 0;
+  for (const auto& e : area.edges()) {
+    if (e.kind != hitmap::topology::LocalAreaEdgeKind::Stitch) continue;
+    ++stitches;
+    EXPECT_EQ(e.a, inside);  // only the vertex inside the window is stitched
+    EXPECT_TRUE(area.nodes()[e.b].ref.isLive());
+    EXPECT_LE(e.length_m, 0.3 * std::sqrt(2.0) + 1e-6);
+  }
+  // The frozen vertex at cell (1, 1) lies within a lattice diagonal of the live lattice points around it.
+  EXPECT_GE(stitches, 1);
+  const auto reach = area.reachableFrom(liveNode(area));
+  EXPECT_TRUE(reach[inside]);
+  EXPECT_FALSE(reach[outside]);
+}
+
+TEST(LocalArea, SearchesFromSeveralStartsWithTheirCostsAndKeepsTheCheapestTotal) {
+  // Open ground: live vertices on the 0.3 m lattice of a 20-cell window at the origin.
+  Scene s;
+  s.topology.advance(Pose2(), 1, kK, kRes);
+  s.map = hitmap::test::makeMap(20, kRes, Vec2i(-10, -10), [](int, int) { return CellClass::Traversable; });
+  s.roadmap.update(s.map, nullptr, 1, s.topology.currentId());
+  LocalArea area(LocalArea::Params{});
+  area.build(s.topology, s.roadmap, &s.map);
+  auto nodeAt = [&](double x, double y) {
+    for (std::uint32_t n = 0; n < area.nodes().size(); ++n)
+      if ((area.nodes()[n].position_O - Vec2(x, y)).norm() < 1e-6) return n;
+    ADD_FAILURE() << "no node at " << x << ", " << y;
+    return 0u;
+  };
+  const std::uint32_t west = nodeAt(-0.55, 0.05), mid = nodeAt(0.05, 0.05), east = nodeAt(0.65, 0.05);
+  // From west at no cost or from mid at 0.5 m: mid's 0.5 + 0.6 beats west's 1.2.
+  double length = 0.0;
+  auto path = area.shortestPath({{west, 0.0}, {mid, 0.5}}, east, &length);
+  ASSERT_FALSE(path.empty());
+  EXPECT_EQ(path.front(), mid);
+  EXPECT_NEAR(length, 0.5 + 0.6, 1e-5);
+  // At 0.7 m for mid, west's 1.2 is cheaper than 1.3.
+  path = area.shortestPath({{west, 0.0}, {mid, 0.7}}, east, &length);
+  ASSERT_FALSE(path.empty());
+  EXPECT_EQ(path.front(), west);
+  EXPECT_NEAR(length, 1.2, 1e-5);
+  // The single-start search is the special case.
+  EXPECT_EQ(area.shortestPath(west, east), area.shortestPath({{west, 0.0}}, east));
+  const auto all = area.reachableFrom({{west, 0.0}, {east, 0.0}});
+  EXPECT_EQ(std::count(all.begin(), all.end(), 1), static_cast<long>(area.nodes().size()));
+}
+
 TEST(LoopValidator, AcceptsARevisitAndRejectsACandidateBehindAWallNamingWhy) {
   // Submap 0 was built on the south side of a wall (global rows >= 8 are beyond it); the robot is back there.
   const auto world = [](int, int gy) { return gy == 8 ? CellClass::NonTraversable : CellClass::Traversable; };
