@@ -69,6 +69,9 @@ std::vector<Vec2> PurePursuitController::cutAtUnknown(const Vec2& robot, const s
   if (cut) *cut = false;
   if (!params_.cautious || path.size() < 2) return path;
   const double step = 0.5 * map.grid.resolution_m;
+  // As for arcs (arcIsFree): a robot inside the inflated margin does not judge its first start_free_radius_m.
+  const bool escaping = !map.isFree(robot, map::FreeMask::Strict);
+  const double unjudged_m = std::max(params_.near_radius_m, escaping ? params_.start_free_radius_m : 0.0);
   std::vector<Vec2> out{path.front()};
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     const Vec2 a = path[i], d = path[i + 1] - path[i];
@@ -77,7 +80,7 @@ std::vector<Vec2> PurePursuitController::cutAtUnknown(const Vec2& robot, const s
     for (int k = 1; k <= n; ++k) {
       const Vec2 p = a + d * (static_cast<double>(k) / n);
       int ix = 0, iy = 0;
-      const bool judged = (p - robot).norm() > params_.near_radius_m && map.grid.cellOf(p, ix, iy);
+      const bool judged = (p - robot).norm() > unjudged_m && map.grid.cellOf(p, ix, iy);
       if (judged && !map.isFree(p, map::FreeMask::Cautious)) {
         if (last_ok != out.back()) out.push_back(last_ok);
         if (cut) *cut = true;
@@ -139,9 +142,10 @@ PurePursuitController::Command PurePursuitController::compute(const Pose2& T_O_B
   auto turnOnTheSpot = [&](Status status) {
     c.v_mps = 0.0;
     c.w_rps = std::clamp(params_.turn_gain * alpha, -w_max, w_max);
-    // Blocked while facing the way: turn slowly to look around (the sensor may show a way, the planner re-plans).
-    if (status == Status::Blocked && std::abs(c.w_rps) < params_.blocked_turn_rps)
-      c.w_rps = std::copysign(params_.blocked_turn_rps, alpha == 0.0 ? 1.0 : alpha);
+    // Blocked: turn slowly towards the nearest point tried, to look around and to find the heading in between
+    // from which an arc is free (a full turn to the near point would swing back past it: from there the far point
+    // asks to turn the other way, and the robot rocks between the two headings).
+    if (status == Status::Blocked) c.w_rps = std::copysign(params_.blocked_turn_rps, alpha == 0.0 ? 1.0 : alpha);
     c.status = status;
     return c;
   };

@@ -28,8 +28,9 @@ namespace hitmap::planners {
 // if it does not, v is halved up to three times. If no
 // speed is free, the same is tried towards the point at half and a quarter of the lookahead (a path that bends
 // round a door jamb: the far lookahead point cuts the corner). Then the robot turns on the spot towards the
-// nearest of those points (a disc turning in place cannot collide; at least blocked_turn_rps, to look around)
-// and the status says Blocked, for the planner to re-plan.
+// nearest of those points at blocked_turn_rps (slowly: a disc turning in place cannot collide; the sensor looks
+// around, and a heading between the near and the far point may free an arc) and the status says Blocked, for the
+// planner to re-plan.
 // When the robot's own cell is not strictly free (it stopped inside the inflated margin of an obstacle), the
 // arc's first start_free_radius_m are not checked, so that it can move out instead of being stranded; on free
 // space every point is checked.

@@ -6,6 +6,7 @@
 
 #include "hitmap/io/ParamTable.h"
 #include "hitmap/planners/ExplorationPlanner.h"
+#include "hitmap/planners/common/MotionWatch.h"
 
 namespace hitmap::planners {
 
@@ -13,12 +14,16 @@ namespace hitmap::planners {
 // - backtrace: when a node the robot can reach lies within goal_radius_m of the goal, A* to it, then the goal;
 // - explore: otherwise the reachable frontier node F minimising U(F) = W_d * dist(F, goal) + W_l * dist(F_last, F)
 //   (F_last: the frontier chosen last; the W_l term is 0 before the first), and A* to it.
-// The robot's node is the nearest node it reaches in a straight line on the local map. Frontier nodes nearer
-// than min_frontier_distance_m are skipped. No node or no frontier reachable: an empty plan (the robot turns
-// on the spot).
+// The searches start from every node within start_radius_m that the robot reaches in a straight line on the local
+// map, each at its distance (LocalArea::shortestPath with several starts); a robot inside an inflated margin steps
+// out to the nearest free cell first. Frontier nodes nearer than min_frontier_distance_m are skipped, except the
+// one being driven to. No node or no frontier reachable: an empty plan (the robot turns on the spot).
 // Where it differs from the paper: the A* runs over the merged local area (current submap and its neighbours
 // within the local area's hops) rather than over the topology first and the local area second; with hops large
-// enough to hold the explored submaps the two give the same path.
+// enough to hold the explored submaps the two give the same path. The paper does not say what becomes of a
+// frontier the robot cannot clear; here it is given up (Params: arrived, blocked, stalled, or cut at hidden space),
+// and a frontier that drops out of the graph for a few frames is still driven to (hold_frames). Without these the
+// robot shuttles between frontiers in the bug trap and at the rooms' doors (issue 5 notes).
 class HiTMapPlanner : public ExplorationPlanner {
  public:
   struct Params {
@@ -34,6 +39,18 @@ class HiTMapPlanner : public ExplorationPlanner {
     // chosen again in this episode.
     int blocked_frames = 6;
     double give_up_radius_m = 0.6;
+    // The chosen frontier is kept as a candidate while the robot drives to it, however near (min_frontier_distance_m
+    // applies to the others), and given up once the robot is within arrive_radius_m of it: what the robot could
+    // see there it has seen. A flag that remains (or comes back) is unknown space the robot cannot clear from there,
+    // often cells the rolling window forgot when the robot drove away: chasing them makes the robot shuttle
+    // between two such places for ever.
+    double arrive_radius_m = 0.5;
+    // The chosen frontier is also given up when the robot stays within 0.3 m of one spot for stall_frames frames
+    // while exploring (the controller turning back and forth at a door jamb, Following and Blocked by turns).
+    int stall_frames = 20;
+    // When the chosen frontier drops out of the reachable graph, the last path is kept for up to hold_frames frames
+    // (the controller still checks every arc on the local map).
+    int hold_frames = 10;
   };
 
   explicit HiTMapPlanner(const Params& params);
@@ -43,6 +60,9 @@ class HiTMapPlanner : public ExplorationPlanner {
     last_frontier_.reset();
     given_up_.clear();
     blocked_ = 0;
+    watch_ = MotionWatch();
+    last_path_.clear();
+    held_ = 0;
   }
   const std::vector<Vec2>& givenUp() const { return given_up_; }
 
@@ -51,6 +71,9 @@ class HiTMapPlanner : public ExplorationPlanner {
   std::optional<Vec2> last_frontier_;
   std::vector<Vec2> given_up_;
   int blocked_ = 0;
+  MotionWatch watch_;  // restarted when the robot moves or a frontier is given up
+  std::vector<Vec2> last_path_;  // the last exploration path, for hold_frames
+  int held_ = 0;
 };
 
 void bindParams(io::ParamTable& table, const std::string& prefix, HiTMapPlanner::Params& p);

@@ -9,6 +9,7 @@
 #include "hitmap/map/OccupancyGrid.h"
 #include "hitmap/planners/ExplorationPlanner.h"
 #include "hitmap/planners/common/GridSearch.h"
+#include "hitmap/planners/common/MotionWatch.h"
 
 namespace hitmap::planners {
 
@@ -98,23 +99,5 @@ bool rootCheckPoint(const map::OccupancyGrid& map, map::FreeMask mask, const Vec
 // max_frames, or its end is no longer free in mask.
 bool executionDone(const map::OccupancyGrid& map, map::FreeMask mask, const Vec2& robot_O, const std::vector<Vec2>& path_O,
                    const ControlFeedback& last, int frames, int max_frames, double tolerance_m);
-
-// Watches a robot following a path: stalled() once it has stayed within radius_m of one spot for more than
-// max_frames frames (turning back and forth where the controller cuts the path at unknown space, say).
-class MotionWatch {
- public:
-  void reset(const Vec2& robot_O) {
-    spot_O_ = robot_O;
-    frames_ = 0;
-  }
-  bool stalled(const Vec2& robot_O, double radius_m, int max_frames) {
-    if ((robot_O - spot_O_).norm() > radius_m) reset(robot_O);
-    return ++frames_ > max_frames;
-  }
-
- private:
-  Vec2 spot_O_ = Vec2::Zero();
-  int frames_ = 0;
-};
 
 }  // namespace hitmap::planners

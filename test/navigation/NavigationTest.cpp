@@ -31,35 +31,33 @@ void maybeWritePicture(const hitmap::world::World& world, hitmap::navigation::Na
 
 }  // namespace
 
-// The safety half of the conformance requirement for the hitmap planner: whatever the outcome, the robot never
-// touches the ground truth. The cautious mask (hidden cells inflated) is what keeps it off the slopes scene's
-// cliff edges.
-TEST(Navigation, HiTMapPlannerNeverCollides) {
-  for (const char* scene : {"rooms", "forest", "slopes", "lowwall", "bugtrap"}) {
-    const std::uint64_t seed = 1;
-    SCOPED_TRACE(std::string("scene:") + scene + ", seed " + std::to_string(seed));
-    const auto world = hitmap::world::loadWorld(std::string("scene:") + scene);
-    std::unique_ptr<hitmap::navigation::NavigationAgent> agent;
-    const auto r = hitmap::test::runQuery(world, "hitmap", seed, 600, &agent);
-    std::cout << scene << " hitmap: " << hitmap::sim::terminationName(r.termination) << " in " << r.frames
-              << " frames, " << r.path_length_m << " m, final distance " << r.final_distance_m << " m\n";
-    maybeWritePicture(world, *agent, r, scene);
-    EXPECT_NE(r.termination, hitmap::sim::Termination::Collision);
-    EXPECT_GT(r.path_length_m, 1.0);  // it explored
+// The hitmap planner in the five procedural scenes of the paper's kind (seed 1): it never touches the ground truth
+// (the cautious mask, hidden cells inflated, keeps it off the slopes scene's cliff edges) and reaches every goal.
+// One ctest entry per scene. Frames and path are printed (numbers in the README).
+class HiTMapEpisode : public testing::TestWithParam<const char*> {};
+
+TEST_P(HiTMapEpisode, ReachesTheGoalWithoutCollision) {
+  const std::string scene = GetParam();
+  const std::uint64_t seed = 1;
+  SCOPED_TRACE("scene:" + scene + ", seed " + std::to_string(seed));
+  const auto world = hitmap::world::loadWorld("scene:" + scene);
+  std::unique_ptr<hitmap::navigation::NavigationAgent> agent;
+  const auto r = hitmap::test::runQuery(world, "hitmap", seed, 1500, &agent);
+  std::cout << scene << " hitmap: " << hitmap::sim::terminationName(r.termination) << " in " << r.frames << " frames, "
+            << r.path_length_m << " m, " << r.heading_reversals << " heading reversals, final distance "
+            << r.final_distance_m << " m\n";
+  maybeWritePicture(world, *agent, r, scene);
+  EXPECT_EQ(r.termination, hitmap::sim::Termination::Goal) << hitmap::sim::terminationName(r.termination);
+  EXPECT_LE(r.final_distance_m, 0.3);
+  const auto& q = world.queries().front();
+  EXPECT_GT(r.path_length_m, (q.goal - q.start).norm() - 0.3);  // no shortcut through walls
+  if (scene == "forest") {
+    EXPECT_LT(r.path_length_m, 1.5 * (q.goal - q.start).norm());  // open: not far off straight
   }
 }
 
-// The forest's goal is reached (the other scenes are not yet: see the issue note).
-TEST(Navigation, HiTMapPlannerReachesTheForestGoal) {
-  const auto world = hitmap::world::loadWorld("scene:forest");
-  std::unique_ptr<hitmap::navigation::NavigationAgent> agent;
-  const auto r = hitmap::test::runQuery(world, "hitmap", 1, 600, &agent);
-  maybeWritePicture(world, *agent, r, "forest");
-  EXPECT_EQ(r.termination, hitmap::sim::Termination::Goal) << hitmap::sim::terminationName(r.termination);
-  const auto& q = world.queries().front();
-  // The straight line is 24 m; the trees make it longer, but not by half.
-  EXPECT_LT(r.path_length_m, 1.5 * (q.goal - q.start).norm());
-}
+INSTANTIATE_TEST_SUITE_P(Scenes, HiTMapEpisode, testing::Values("rooms", "forest", "slopes", "lowwall", "bugtrap"),
+                         [](const testing::TestParamInfo<const char*>& p) { return std::string(p.param); });
 
 TEST(Navigation, RegistryListsThePlannersAndRefusesAnUnknownName) {
   EXPECT_EQ(hitmap::planners::plannerNames().front(), "hitmap");
