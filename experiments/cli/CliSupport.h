@@ -50,5 +50,6 @@ int worldCommand(const std::vector<std::string>& args);
 int snapshotCommand(const std::vector<std::string>& args);
 int mappingBenchCommand(const std::vector<std::string>& args);
 int queryBenchCommand(const std::vector<std::string>& args);
+int navigateCommand(const std::vector<std::string>& args);
 
 }  // namespace hitmap::cli

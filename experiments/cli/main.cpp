@@ -20,6 +20,9 @@ const char* kUsage =
     "                                          local map vs OctoMap on the same frames (JSON)\n"
     "  query-bench --world WORLD --planners hitmap,PRM,RRT,... [--time S] [--runs N] --out DIR\n"
     "                                          HiTMap backtrace vs OMPL planners in an explored map (JSON)\n"
+    "  navigate --world WORLD [--start X,Y[,YAW] --goal X,Y] [--planner NAME] [--config FILE] [--set k=v]...\n"
+    "           [--seed N] [--max-frames N] --out DIR\n"
+    "                                          one episode: summary.json, frames.csv, map.png, run.log (JSON)\n"
     "  snapshot --world WORLD --pose X,Y,YAW [--config FILE] [--set k=v]... --out DIR\n"
     "                                          one sensing, the local map layers as PNG and JSON\n"
     "WORLD is a file (.world/.sdf, .yaml, .map, .pcd, .bt) or scene:NAME, optionally followed by\n"
@@ -31,7 +34,8 @@ int main(int argc, char** argv) {
   using namespace hitmap::cli;
   const std::map<std::string, Command> commands = {{"world", &worldCommand}, {"snapshot", &snapshotCommand},
                                                      {"mapping-bench", &mappingBenchCommand},
-                                                     {"query-bench", &queryBenchCommand}};
+                                                     {"query-bench", &queryBenchCommand},
+                                                     {"navigate", &navigateCommand}};
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "--help" || args[0] == "-h") {
     std::cout << kUsage;

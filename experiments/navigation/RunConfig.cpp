@@ -1,0 +1,82 @@
+#include "hitmap/navigation/RunConfig.h"
+
+#include <cctype>
+
+#include "hitmap/common/Error.h"
+#include "hitmap/hitmap/BindParams.h"
+#include "hitmap/sim/BindParams.h"
+
+namespace hitmap::navigation {
+
+RunConfig runProfile(const std::string& name) {
+  RunConfig c;
+  auto& m = c.agent.map;
+  if (name == "sim") {
+    m.mapper.elevation.size_m = 5.0;
+    m.mapper.elevation.resolution_m = 0.1;
+    m.roadmap.sample_interval_m = 0.3;
+    m.topology.submap_interval_m = 5.0;
+  } else if (name == "real") {
+    m.mapper.elevation.size_m = 15.0;
+    m.mapper.elevation.resolution_m = 0.2;
+    m.roadmap.sample_interval_m = 0.8;
+    m.topology.submap_interval_m = 10.0;
+    // The lidar's lowest beam first sees the ground about 0.84 m away (cli Profiles: the same value).
+    m.mapper.frontiers.start_search_radius_m = 1.0;
+    c.episode.lidar = true;
+    c.episode.place_recognition = true;
+  } else {
+    throw Error("--profile '" + name + "' is not a profile (expected sim or real)");
+  }
+  m.local_area.hops = 1000;  // the whole topology (see HiTMapPlanner)
+  m.mapper.inflation.robot_radius_m = c.episode.robot.radius_m + 0.5 * m.mapper.elevation.resolution_m + 0.02;
+  c.episode.max_frames = 1500;
+  return c;
+}
+
+RunConfigBinding::RunConfigBinding(io::ParamTable& t, RunConfig& c) : sensor_(c.episode.lidar ? "lidar" : "depth_camera") {
+  bindParams(t, "map", c.agent.map);
+  auto& pc = c.agent.controller;
+  const std::string ctl = "controller";
+  HITMAP_PARAM(t, ctl, pc, max_linear_mps, "controller's speed limit");
+  HITMAP_PARAM(t, ctl, pc, max_angular_rps, "controller's turn rate limit");
+  HITMAP_PARAM(t, ctl, pc, lookahead_m, "pure pursuit lookahead distance");
+  HITMAP_PARAM(t, ctl, pc, goal_tolerance_m, "the path's end counts as reached this near");
+  HITMAP_PARAM(t, ctl, pc, rotate_in_place_rad, "heading error above which the robot turns on the spot");
+  HITMAP_PARAM(t, ctl, pc, turn_gain, "w = turn_gain * alpha when turning on the spot");
+  HITMAP_PARAM(t, ctl, pc, slow_down_s, "v <= distance to the path's end / slow_down_s");
+  HITMAP_PARAM(t, ctl, pc, horizon_s, "the commanded arc is checked this far ahead");
+  HITMAP_PARAM(t, ctl, pc, check_step_m, "spacing of the arc check");
+  HITMAP_PARAM(t, ctl, pc, start_free_radius_m, "unchecked start of the arc when the robot stands in the margin");
+  HITMAP_PARAM(t, ctl, pc, near_radius_m, "the strict free mask applies nearer than this, the cautious one beyond");
+  HITMAP_PARAM(t, ctl, pc, blocked_turn_rps, "least turn rate when blocked");
+  HITMAP_PARAM(t, ctl, pc, cautious, "false: the strict mask everywhere (no cut at unknown space)");
+  HITMAP_PARAM(t, ctl, c.agent, look_around_rps, "turn rate when the planner has no plan (NavigationAgent)");
+  auto& e = c.episode;
+  const std::string ep = "episode";
+  HITMAP_PARAM(t, ep, e, frame_period_s, "simulated time between frames");
+  HITMAP_PARAM(t, ep, e, max_frames, "the episode times out after this many frames (--max-frames sets it too)");
+  HITMAP_PARAM(t, ep, e, goal_tolerance_m, "success: the true position this near the goal");
+  HITMAP_PARAM(t, ep, e, stuck_window_s, "stuck: no move beyond stuck_radius_m for this long");
+  HITMAP_PARAM(t, ep, e, stuck_radius_m, "stuck: the radius of no progress");
+  t.addChoice("episode.sensor", &sensor_, {"depth_camera", "lidar"}, "which sensor senses: camera.* or lidar.*");
+  HITMAP_PARAM(t, ep, e, place_recognition, "simulate place recognition (loop candidates, recognizer.*)");
+  sim::bindParams(t, "episode.camera", e.camera);
+  sim::bindParams(t, "episode.lidar", e.lidar_params);
+  sim::bindParams(t, "episode.robot", e.robot);
+  sim::bindParams(t, "episode.drift", e.drift);
+  sim::bindParams(t, "episode.recognizer", e.recognizer);
+}
+
+void RunConfigBinding::applyTo(RunConfig& config) const { config.episode.lidar = sensor_ == "lidar"; }
+
+std::string plannerKeyPrefix(const std::string& planner) {
+  std::string key;
+  for (char ch : planner) {
+    const auto u = static_cast<unsigned char>(ch);
+    key += std::isalnum(u) ? static_cast<char>(std::tolower(u)) : '_';
+  }
+  return key;
+}
+
+}  // namespace hitmap::navigation

@@ -1,0 +1,283 @@
+#include "hitmap/navigation/RunRecorder.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+#include "hitmap/io/AtomicFile.h"
+
+namespace hitmap::navigation {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+// Linearly interpolated quantile (0 for no values).
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+void addEvent(std::string& events, const char* e) {
+  if (!events.empty()) events += '|';
+  events += e;
+}
+
+// A value of a CSV or log field: full precision, empty for NaN/inf (unknown).
+std::string text(double v, int precision = 12) {
+  if (!std::isfinite(v)) return "";
+  std::ostringstream s;
+  s << std::setprecision(precision) << v;
+  return s.str();
+}
+
+std::string oneWord(std::string s) {
+  for (char& c : s)
+    if (c == ',' || c == ';' || c == '\n' || c == '\r' || c == ' ' || c == '|') c = '_';
+  return s;
+}
+
+}  // namespace
+
+RunRecorder::RunRecorder(NavigationAgent& agent, const planners::ExplorationPlanner& planner)
+    : agent_(agent), planner_(planner) {}
+
+sim::AgentCommand RunRecorder::step(const sim::AgentInput& in) {
+  FrameRecord r;
+  r.sense_ms = since_step_.elapsedMs();
+  const Timer total;
+  const sim::AgentCommand cmd = agent_.step(in);
+  r.total_ms = total.elapsedMs();
+  r.frame = in.frame;
+  r.sim_time_s = in.time_s;
+  r.true_W = Pose2(kNaN, kNaN, kNaN);
+  r.step_m = kNaN;
+  r.estimated_O = in.T_O_B;
+  r.v_mps = cmd.v_mps;
+  r.w_rps = cmd.w_rps;
+  r.mode = oneWord(agent_.lastPlan().mode);
+  HiTMap& map = agent_.map();
+  const HiTMapFrame& f = map.lastFrame();
+  r.map_ms = f.local.integrate_ms;
+  r.traversability_ms = f.local.traversability_ms;
+  r.inflation_ms = f.local.inflation_ms;
+  r.occupancy_ms = f.occupancy_ms;
+  r.frontiers_ms = f.local.frontiers_ms;
+  r.roadmap_ms = f.roadmap_ms;
+  r.topology_ms = f.topology_ms;
+  r.loop_ms = f.loop_ms;
+  r.correction_ms = f.correction_ms;
+  r.plan_ms = agent_.planningMs();
+  r.planner_map_ms = planner_.lastTimes().map_ms;
+  r.control_ms = std::max(0.0, r.total_ms - f.total_ms - r.plan_ms);
+  r.bytes = map.memory();
+  r.planner_bytes = planner_.memoryBytes();
+  r.vertices = f.live_vertices + f.frozen_vertices;
+  r.submaps = map.topology().submapCount();
+  r.frontier_clusters = map.mapper().frontiers().clusters.size();
+  if (f.new_submap) addEvent(r.events, "submap");
+  if (f.loop) addEvent(r.events, f.loop->accepted ? "loop_accepted" : "loop_rejected");
+  if (f.correction) addEvent(r.events, "correction");
+  frames_.push_back(std::move(r));
+  since_step_.reset();
+  return cmd;
+}
+
+void RunRecorder::finish(const sim::EpisodeResult& result) {
+  for (std::size_t i = 0; i < frames_.size(); ++i) {
+    if (i < result.trajectory.size()) frames_[i].true_W = result.trajectory[i];
+    if (i < result.move_lengths_m.size()) frames_[i].step_m = result.move_lengths_m[i];
+  }
+  if (result.termination == sim::Termination::Goal && !frames_.empty()) addEvent(frames_.back().events, "goal");
+}
+
+void setOutcome(RunInfo& info, const sim::EpisodeResult& r) {
+  info.termination = sim::terminationName(r.termination);
+  info.frames = r.frames;
+  info.sim_time_s = r.time_s;
+  info.path_length_m = r.path_length_m;
+  info.final_distance_m = r.final_distance_m;
+  info.heading_reversals = r.heading_reversals;
+  info.velocity_reversals = r.reversals;
+}
+
+nlohmann::json runSummary(const RunInfo& info, const std::vector<FrameRecord>& frames, const HiTMap& map) {
+  std::vector<double> ms;
+  std::size_t peak = 0, active_peak = 0;
+  for (const auto& f : frames) {
+    ms.push_back(f.total_ms);
+    peak = std::max(peak, f.totalBytes());
+    active_peak = std::max(active_peak, f.bytes.active());
+  }
+  int accepted = 0, rejected = 0;
+  for (const auto& loop : map.topology().loops()) (loop.accepted ? accepted : rejected) += 1;
+  const FrameRecord last = frames.empty() ? FrameRecord{} : frames.back();
+  nlohmann::json j = {
+      {"world", info.world},
+      {"world_name", info.world_name},
+      {"planner", info.planner},
+      {"profile", info.profile},
+      {"seed", info.seed},
+      {"start", {info.start_W.x, info.start_W.y, info.start_W.yaw}},
+      {"goal", {info.goal_W.x(), info.goal_W.y()}},
+      {"success", info.termination == "goal"},
+      {"termination", info.termination},
+      {"frames", info.frames},
+      {"sim_time_s", info.sim_time_s},
+      {"wall_time_s", info.wall_time_s},
+      {"real_time_factor", number(info.wall_time_s > 0.0 ? info.sim_time_s / info.wall_time_s : kNaN)},
+      {"path_length_m", number(info.path_length_m)},
+      {"optimal_length_m", number(info.optimal_length_m)},
+      {"final_distance_m", number(info.final_distance_m)},
+      {"collisions", info.termination == "collision" ? 1 : 0},
+      {"loops_detected", map.topology().loops().size()},
+      {"loops_accepted", accepted},
+      {"loops_rejected", rejected},
+      {"map_bytes_peak", peak},
+      {"map_bytes_final", last.totalBytes()},
+      {"active_bytes_peak", active_peak},
+      {"frame_ms_p50", quantile(ms, 0.5)},
+      {"frame_ms_p95", quantile(ms, 0.95)},
+      {"frame_ms_max", ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end())},
+      {"reversals", info.heading_reversals},
+      {"velocity_reversals", info.velocity_reversals},
+      {"vertices", last.vertices},
+      {"submaps", last.submaps},
+  };
+  if (info.termination == "error") j["error"] = info.error;
+  j["config"] = info.config;
+  return j;
+}
+
+std::string framesCsv(const std::vector<FrameRecord>& frames) {
+  std::ostringstream o;
+  o << "frame,sim_time_s,true_x,true_y,true_yaw,est_x,est_y,est_yaw,step_m,v_mps,w_rps,mode,"
+       "sense_ms,map_ms,traversability_ms,inflation_ms,occupancy_ms,frontiers_ms,roadmap_ms,topology_ms,loop_ms,"
+       "correction_ms,plan_ms,planner_map_ms,control_ms,total_ms,"
+       "elevation_bytes,traversability_bytes,inflation_bytes,frontiers_bytes,occupancy_bytes,roadmap_bytes,"
+       "local_area_bytes,topology_bytes,seen_bytes,planner_bytes,total_bytes,vertices,submaps,frontier_clusters,event\n";
+  for (const auto& f : frames) {
+    o << f.frame << ',' << text(f.sim_time_s) << ',' << text(f.true_W.x) << ',' << text(f.true_W.y) << ','
+      << text(f.true_W.yaw) << ',' << text(f.estimated_O.x) << ',' << text(f.estimated_O.y) << ','
+      << text(f.estimated_O.yaw) << ',' << text(f.step_m) << ',' << text(f.v_mps) << ',' << text(f.w_rps) << ','
+      << f.mode;
+    for (double ms : {f.sense_ms, f.map_ms, f.traversability_ms, f.inflation_ms, f.occupancy_ms, f.frontiers_ms,
+                      f.roadmap_ms, f.topology_ms, f.loop_ms, f.correction_ms, f.plan_ms, f.planner_map_ms,
+                      f.control_ms, f.total_ms})
+      o << ',' << text(ms, 6);
+    const HiTMapMemory& b = f.bytes;
+    for (std::size_t n : {b.elevation, b.traversability, b.inflation, b.frontiers, b.occupancy, b.roadmap,
+                          b.local_area, b.topology, b.seen, f.planner_bytes, f.totalBytes(), f.vertices, f.submaps,
+                          f.frontier_clusters})
+      o << ',' << n;
+    o << ',' << f.events << '\n';
+  }
+  return o.str();
+}
+
+std::string benchmarkLog(const RunInfo& info, const nlohmann::json& s, const std::vector<FrameRecord>& frames) {
+  static const char* kTerminations[] = {"goal", "collision", "timeout", "stuck", "gave_up", "error"};
+  int termination = 0;
+  for (int i = 0; i < 6; ++i)
+    if (info.termination == kTerminations[i]) termination = i;
+  char host[256] = "unknown";
+  if (::gethostname(host, sizeof(host) - 1) != 0) std::snprintf(host, sizeof(host), "unknown");
+  const std::time_t now = std::time(nullptr);
+  char date[64] = "";
+  std::strftime(date, sizeof(date), "%Y-%m-%d %H:%M:%S", std::localtime(&now));
+  auto field = [](const nlohmann::json& v) -> std::string {
+    if (v.is_null()) return "";
+    if (v.is_boolean()) return v.get<bool>() ? "1" : "0";
+    if (v.is_number_float()) return text(v.get<double>());
+    return v.dump();
+  };
+
+  std::ostringstream o;
+  o << "HiTMap version 0.1.0\n";  // OMPL 1.5.2 would write an empty version (DESIGN 7)
+  o << "Experiment " << oneWord("navigate_" + info.world) << "\n";
+  o << "4 experiment properties\n";
+  o << "world TEXT = " << oneWord(info.world) << "\n";
+  o << "profile TEXT = " << oneWord(info.profile) << "\n";
+  o << "frame_period_s REAL = " << text(info.frame_period_s) << "\n";
+  o << "max_frames INTEGER = " << info.max_frames << "\n";
+  o << "Running on " << oneWord(host) << "\n";
+  o << "Starting at " << date << "\n";
+  o << "<<<|\nhitmap navigate: one episode\nworld = " << info.world << "\nplanner = " << info.planner
+    << "\nstart = " << info.start_W.x << "," << info.start_W.y << "," << info.start_W.yaw << "\ngoal = "
+    << info.goal_W.x() << "," << info.goal_W.y() << "\n|>>>\n";
+  o << "<<<|\n|>>>\n";
+  o << info.seed << " is the random seed\n";
+  o << text(info.max_frames * info.frame_period_s) << " seconds per run\n";  // simulated time limit
+  o << "0 MB per run\n";
+  o << "1 runs per planner\n";
+  o << text(info.wall_time_s) << " seconds spent to collect the data\n";
+  o << "1 enum types\n";
+  o << "termination";
+  for (const char* t : kTerminations) o << '|' << t;
+  o << "\n1 planners\n";
+  o << "exploration_" << oneWord(info.planner) << "\n";
+  std::vector<std::pair<std::string, std::string>> settings;
+  const nlohmann::json flat = info.planner_config.flatten();  // items() must not outlive it
+  for (const auto& item : flat.items())
+    settings.emplace_back(item.key().substr(1), field(item.value()));
+  std::sort(settings.begin(), settings.end());
+  o << settings.size() << " common properties\n";
+  for (const auto& [k, v] : settings) o << k << " = " << v << "\n";
+
+  // (name with type, value): the summary's numbers.
+  std::vector<std::pair<std::string, std::string>> run = {
+      {"time REAL", text(info.wall_time_s)},
+      {"solved BOOLEAN", info.termination == "goal" ? "1" : "0"},
+      {"termination ENUM", std::to_string(termination)},
+  };
+  for (const char* key : {"frames", "collisions", "loops_detected", "loops_accepted", "loops_rejected",
+                          "map_bytes_peak", "map_bytes_final", "active_bytes_peak", "reversals", "vertices",
+                          "submaps"}) {
+    std::string name = key;
+    std::replace(name.begin(), name.end(), '_', ' ');
+    run.emplace_back(name + " INTEGER", field(s.at(key)));
+  }
+  for (const char* key : {"sim_time_s", "path_length_m", "optimal_length_m", "final_distance_m", "frame_ms_p50",
+                          "frame_ms_p95", "frame_ms_max", "real_time_factor"}) {
+    std::string name = key;
+    std::replace(name.begin(), name.end(), '_', ' ');
+    run.emplace_back(name + " REAL", field(s.at(key)));
+  }
+  o << run.size() << " properties for each run\n";
+  for (const auto& [name, v] : run) o << name << "\n";
+  o << "1 runs\n";
+  for (const auto& [name, v] : run) o << v << "; ";
+  o << "\n";
+  o << "6 progress properties for each run\n";
+  o << "time REAL\nframe ms REAL\nmap bytes INTEGER\nactive bytes INTEGER\nvertices INTEGER\nsubmaps INTEGER\n";
+  o << "1 runs\n";
+  for (const auto& f : frames)
+    o << text(f.sim_time_s) << ',' << text(f.total_ms, 6) << ',' << f.totalBytes() << ',' << f.bytes.active() << ','
+      << f.vertices << ',' << f.submaps << ",;";
+  o << "\n.\n";
+  return o.str();
+}
+
+void writeRunFiles(const std::string& dir, const RunInfo& info, const nlohmann::json& summary,
+                   const std::vector<FrameRecord>& frames) {
+  const std::filesystem::path d(dir);
+  io::writeFileAtomically((d / "frames.csv").string(), framesCsv(frames));
+  io::writeFileAtomically((d / "run.log").string(), benchmarkLog(info, summary, frames));
+  // Last: a summary.json present means the run's other files are complete.
+  io::writeFileAtomically((d / "summary.json").string(), summary.dump(2) + "\n");
+}
+
+}  // namespace hitmap::navigation
