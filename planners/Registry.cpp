@@ -7,6 +7,7 @@
 #include "hitmap/planners/ompl_query/OmplReplanner.h"
 #include "hitmap/planners/nbv/NbvPlanner.h"
 #include "hitmap/planners/aep/AepPlanner.h"
+#include "hitmap/planners/examples/GreedyLocalPlanner.h"
 
 namespace hitmap::planners {
 
@@ -31,6 +32,7 @@ const Entry kPlanners[] = {
     {"frontier", &factoryOf<FrontierPlanner>},
     {"nbv", &factoryOf<NbvPlanner>},
     {"aep", &factoryOf<AepPlanner>},
+    {"example_greedy", &factoryOf<GreedyLocalPlanner>},
 };
 
 }  // namespace

@@ -16,4 +16,5 @@ fi
 mkdir -p "$build_dir"
 "$root/scripts/build.sh" "$build_dir" "${extra[@]}"
 cd "$build_dir"
-ctest --output-on-failure -j "${HITMAP_JOBS:-$(nproc)}" --timeout 600
+# The conformance matrix (label conformance, about an hour) has its own command: scripts/conformance.sh.
+ctest --output-on-failure -j "${HITMAP_JOBS:-$(nproc)}" --timeout 600 -LE conformance

@@ -37,6 +37,8 @@ find_package(Boost REQUIRED COMPONENTS graph)
 hitmap_add_tests(state_spaces hitmap::state_spaces hitmap::sim Boost::graph)
 hitmap_add_tests(planners hitmap::planners hitmap::sim)
 hitmap_add_tests(navigation hitmap::navigation)
+# Label `conformance`: long, not in the default suite (scripts/test.sh leaves it out; scripts/conformance.sh runs it).
+hitmap_add_tests(conformance hitmap::navigation)
 hitmap_add_tests(cli hitmap::common nlohmann_json::nlohmann_json hitmap_ext_pcl hitmap_ext_octomap)
 # Tests that run the hitmap binary need it built first.
 foreach(t CliTest SnapshotTest MappingBenchTest ConfigTest QueryBenchTest NavigateTest)
