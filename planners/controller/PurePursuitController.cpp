@@ -149,16 +149,18 @@ PurePursuitController::Command PurePursuitController::compute(const Pose2& T_O_B
     c.status = status;
     return c;
   };
+  // The full lookahead point first, then nearer ones: a path that bends within the lookahead (round a pillar, into
+  // a door) is followed to the bend instead of turning towards a point beyond it, into the corner.
+  double full_alpha = 0.0;
+  bool full_off_heading = false;
   for (const double fraction : {1.0, 0.5, 0.25}) {
     const Vec2 p_B = T_O_B.inverse() * pointAhead(params_.lookahead_m * fraction);
     const double a = std::atan2(p_B.y(), p_B.x());
+    if (fraction >= 1.0) full_alpha = a;
     if (std::abs(a) > params_.rotate_in_place_rad) {
-      if (fraction >= 1.0) {
-        alpha = a;
-        return turnOnTheSpot(Status::Following);
-      }
-      // A nearer point far off the heading: not a way round the corner, but the way to turn if all are blocked
-      // (keeping the full lookahead's angle here flips the blocked turn as the heading crosses it).
+      if (fraction >= 1.0) full_off_heading = true;
+      // Far off the heading: not a way to drive now, but the way to turn if nothing is free (keeping the full
+      // lookahead's angle here flips the blocked turn as the heading crosses it).
       alpha = a;
       continue;
     }
@@ -180,6 +182,33 @@ PurePursuitController::Command PurePursuitController::compute(const Pose2& T_O_B
         return c;
       }
     }
+  }
+  // The path lies off the heading and no nearer point of it is ahead: turn towards it.
+  if (full_off_heading) {
+    alpha = full_alpha;
+    return turnOnTheSpot(Status::Following);
+  }
+  // No pursuit arc is free (a passage the lookahead arcs clip): sample arcs at half speed over the turn rates and
+  // take the free one that ends nearest to the lookahead point, if it gets nearer than the robot is (DWA-like).
+  const Vec2 target = pointAhead(params_.lookahead_m);
+  const double now = (target - robot).norm();
+  double best_d = now - params_.check_step_m;
+  const double v_try = 0.5 * std::min(params_.max_linear_mps, std::max(to_goal / params_.slow_down_s, 0.05));
+  bool found = false;
+  constexpr int kTurnSamples = 9;
+  for (int k = 0; k < kTurnSamples; ++k) {
+    const double w = w_max * (2.0 * k / (kTurnSamples - 1) - 1.0);
+    const double d = (driveArc(T_O_B, v_try, w, params_.horizon_s).translation() - target).norm();
+    if (d < best_d && arcIsFree(T_O_B, v_try, w, params_.horizon_s, map)) {
+      best_d = d;
+      c.v_mps = v_try;
+      c.w_rps = w;
+      found = true;
+    }
+  }
+  if (found) {
+    c.status = Status::Following;
+    return c;
   }
   return turnOnTheSpot(Status::Blocked);
 }

@@ -21,13 +21,16 @@ namespace hitmap::planners {
 //
 // Each call: the lookahead point is the first point of the path, from the point nearest to the robot on, that
 // lies lookahead_m away (else the path's end). With heading error alpha to it, |alpha| > rotate_in_place_rad
-// turns on the spot (w = clamp(turn_gain alpha)); otherwise v = max_linear_mps (slowed to reach the goal
+// turns on the spot (w = clamp(turn_gain alpha)) unless a nearer point (below) is within that angle and free to
+// drive to (a path bending within the lookahead); otherwise v = max_linear_mps (slowed to reach the goal
 // within one slow_down_s), w = v * curvature (2 y / d^2 of the point in the body frame), both within the
 // limits (w clamped scales v down to keep the arc). The arc is then checked: the robot's centre at every
 // check_step_m along v * horizon_s must stay on free cells (strict within near_radius_m, cautious beyond);
 // if it does not, v is halved up to three times. If no
 // speed is free, the same is tried towards the point at half and a quarter of the lookahead (a path that bends
-// round a door jamb: the far lookahead point cuts the corner). Then the robot turns on the spot towards the
+// round a door jamb: the far lookahead point cuts the corner). Then arcs at half speed over nine turn rates are
+// tried, the free one ending nearest the lookahead point taken when it ends nearer than the robot stands (a
+// narrow passage the pursuit arcs clip). Then the robot turns on the spot towards the
 // nearest of those points at blocked_turn_rps (slowly: a disc turning in place cannot collide; the sensor looks
 // around, and a heading between the near and the far point may free an arc) and the status says Blocked, for the
 // planner to re-plan.

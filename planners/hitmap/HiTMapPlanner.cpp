@@ -78,6 +78,15 @@ Plan HiTMapPlanner::step(const PlannerInput& in) {
     blocked_ = 0;
     watch_.reset(robot);
   }
+  // A backtrace the robot cannot follow (stalled in a passage the controller cannot thread) pauses for
+  // stall_frames frames, in which the robot explores, then is tried again.
+  if (backtrace_pause_ > 0) {
+    --backtrace_pause_;
+  } else if (backtracing_ && backtrace_watch_.stalled(robot, kStallRadiusM, params_.stall_frames)) {
+    backtrace_pause_ = params_.stall_frames;
+    backtrace_watch_.reset(robot);
+  }
+  backtracing_ = false;
   auto givenUp = [&](const Vec2& f) {
     for (const Vec2& g : given_up_)
       if ((g - f).norm() <= params_.give_up_radius_m) return true;
@@ -136,10 +145,11 @@ Plan HiTMapPlanner::step(const PlannerInput& in) {
       goal_node = static_cast<int>(n);
     }
   }
-  if (goal_node >= 0) {
+  if (goal_node >= 0 && backtrace_pause_ == 0) {
     plan.waypoints_O = pathTo(static_cast<std::uint32_t>(goal_node));
     plan.waypoints_O.push_back(in.goal_O);
     plan.mode = "backtrace";
+    backtracing_ = true;
     return plan;
   }
 

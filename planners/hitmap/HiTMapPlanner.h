@@ -46,7 +46,7 @@ class HiTMapPlanner : public ExplorationPlanner {
     // between two such places for ever.
     double arrive_radius_m = 0.5;
     // The chosen frontier is also given up when the robot stays within 0.3 m of one spot for stall_frames frames
-    // while exploring (the controller turning back and forth at a door jamb, Following and Blocked by turns).
+    // while exploring; a backtrace that stalls so pauses for stall_frames frames (the robot explores meanwhile) (the controller turning back and forth at a door jamb, Following and Blocked by turns).
     int stall_frames = 20;
     // When the chosen frontier drops out of the reachable graph, the last path is kept for up to hold_frames frames
     // (the controller still checks every arc on the local map).
@@ -63,6 +63,9 @@ class HiTMapPlanner : public ExplorationPlanner {
     watch_ = MotionWatch();
     last_path_.clear();
     held_ = 0;
+    backtrace_watch_ = MotionWatch();
+    backtracing_ = false;
+    backtrace_pause_ = 0;
   }
   const std::vector<Vec2>& givenUp() const { return given_up_; }
 
@@ -74,6 +77,9 @@ class HiTMapPlanner : public ExplorationPlanner {
   MotionWatch watch_;  // restarted when the robot moves or a frontier is given up
   std::vector<Vec2> last_path_;  // the last exploration path, for hold_frames
   int held_ = 0;
+  MotionWatch backtrace_watch_;  // stalls while backtracing
+  bool backtracing_ = false;     // the last plan was a backtrace
+  int backtrace_pause_ = 0;      // frames left without backtrace after a stall
 };
 
 void bindParams(io::ParamTable& table, const std::string& prefix, HiTMapPlanner::Params& p);

@@ -1,7 +1,7 @@
 // The conformance run of issue 5 (README "Conformance"): every registered planner, on every procedural scene and
-// on the SDF worlds of ../shared/data, over several seeds. Not part of the default suite (ctest label
-// `conformance`, about an hour on two cores): scripts/conformance.sh runs it and tabulates the JSON lines each
-// run appends to $HITMAP_CONFORMANCE_OUT.
+// on the SDF worlds of ../shared/data, over several seeds (a scene's layout, a file world's start and goal). Not
+// part of the default suite (ctest label `conformance`, about an hour on two cores): scripts/conformance.sh runs
+// it and tabulates the JSON lines each run appends to $HITMAP_CONFORMANCE_OUT.
 //
 // Every planner: no collision, ever. hitmap, gem_costmap and frontier: the goal whenever the true map connects
 // it to the start (ground-truth A* for the agent's inflated disc); an unreachable goal must end in timeout or
@@ -93,7 +93,9 @@ TEST_P(Conformance, NeverCollidesAndTheRequiredPlannersReachEveryReachableGoal) 
   const auto& [planner, uri, seed_int] = GetParam();
   const std::uint64_t seed = static_cast<std::uint64_t>(seed_int);
   SCOPED_TRACE(planner + " on " + uri + ", seed " + std::to_string(seed));
-  std::string path = uri;
+  // A scene's layout changes with its own seed (seed - 1: the first run is the default layout of the episode
+  // tests); a file world keeps its map and gets a start/goal pair from the seed.
+  std::string path = uri + "?seed=" + std::to_string(seed - 1);
   if (uri.rfind("scene:", 0) != 0) {
     HITMAP_REQUIRE_SHARED_DATA(uri);
     path = hitmap::test::sharedData(uri);
@@ -102,24 +104,25 @@ TEST_P(Conformance, NeverCollidesAndTheRequiredPlannersReachEveryReachableGoal) 
   const auto config = hitmap::test::simAgentConfig();
   const double radius_m = config.map.mapper.inflation.robot_radius_m;
   const Query q = queryFor(world, seed, radius_m);
-  // Budget: eight times the frames of a straight drive along the optimal route at full speed, at least 1500.
+  // Budget: ten times the frames of a straight drive along the optimal route at full speed, at least 2500 (a
+  // nearest-frontier explorer clears most of the open forest before it knows the goal).
   hitmap::sim::EpisodeParams ep;
   ep.seed = seed;
   const double straight_frames = std::isfinite(q.optimal_m) ? q.optimal_m / (ep.robot.max_linear_mps * ep.frame_period_s) : 0;
-  ep.max_frames = std::max(1500, std::min(6000, static_cast<int>(8.0 * straight_frames)));
+  ep.max_frames = std::max(2500, std::min(6000, static_cast<int>(10.0 * straight_frames)));
 
   hitmap::navigation::NavigationAgent agent(config, hitmap::planners::makePlanner(planner));
   const hitmap::Timer wall;
   const auto r = hitmap::sim::runEpisode(world, q.start, q.goal, agent, ep);
   const double wall_s = wall.elapsedMs() / 1000.0;
-  char line[1024];
+  char line[1280];
   std::snprintf(line, sizeof line,
                 "{\"planner\": \"%s\", \"world\": \"%s\", \"seed\": %d, \"termination\": \"%s\", \"frames\": %d, "
                 "\"max_frames\": %d, \"path_length_m\": %.3f, \"optimal_length_m\": %.3f, \"heading_reversals\": %d, "
-                "\"final_distance_m\": %.3f, \"wall_s\": %.3f}\n",
+                "\"final_distance_m\": %.3f, \"wall_s\": %.3f, \"start\": [%.2f, %.2f, %.2f], \"goal\": [%.2f, %.2f]}\n",
                 planner.c_str(), uri.c_str(), seed_int, hitmap::sim::terminationName(r.termination), r.frames,
                 ep.max_frames, r.path_length_m, std::isfinite(q.optimal_m) ? q.optimal_m : -1.0, r.heading_reversals,
-                r.final_distance_m, wall_s);
+                r.final_distance_m, wall_s, q.start.x, q.start.y, q.start.yaw, q.goal.x(), q.goal.y());
   std::cout << line;
   if (const char* out = std::getenv("HITMAP_CONFORMANCE_OUT")) {
     std::ofstream f(out, std::ios::app);  // one line per write: ctest's parallel runs interleave whole lines

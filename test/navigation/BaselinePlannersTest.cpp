@@ -320,18 +320,14 @@ TEST_P(BaselineEpisode, ReachesTheGoalWithoutCollision) {
   const auto world = hitmap::world::loadWorld(uri);
   Recorder* rec = nullptr;
   std::unique_ptr<hitmap::navigation::NavigationAgent> agent;
-  const auto r = runRecorded(world, planner, seed, 1500, &rec, &agent);
+  // frontier explores the open forest nearly whole before the goal is known (about 1600 frames at seed 1).
+  const auto r = runRecorded(world, planner, seed, 2500, &rec, &agent);
   std::cout << uri << " " << planner << " seed " << seed << ": " << hitmap::sim::terminationName(r.termination)
             << " in " << r.frames << " frames, " << r.path_length_m << " m, " << r.reversals << " reversals, final distance "
             << r.final_distance_m << " m, last mode " << agent->lastPlan().mode << "\n";
   EXPECT_NE(r.termination, hitmap::sim::Termination::Collision);
-  // Known failure, open in issue 5: frontier ends stuck in rooms (seed 1: 1475 frames, 145 m driven, 17 m from the
-  // goal; the cause is not found yet). Only the no-collision part is asserted there until it is fixed.
-  const bool known_failure = planner == "frontier" && uri == "scene:rooms";
-  if (!known_failure) {
-    EXPECT_EQ(r.termination, hitmap::sim::Termination::Goal);
-    EXPECT_LE(r.final_distance_m, 0.3);
-  }
+  EXPECT_EQ(r.termination, hitmap::sim::Termination::Goal);
+  EXPECT_LE(r.final_distance_m, 0.3);
   ASSERT_EQ(rec->times.size(), static_cast<std::size_t>(r.frames));
   for (const auto& t : rec->times) EXPECT_EQ(t.correction_ms, 0.0);  // no loop closures without place recognition
   if (planner == "gem_costmap" && uri == "scene:bugtrap") {

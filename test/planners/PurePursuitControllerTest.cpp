@@ -83,6 +83,26 @@ TEST(PurePursuitController, TakesACorridorCornerWithoutLeavingFreeSpace) {
   EXPECT_LE(e.frames, 60);
 }
 
+TEST(PurePursuitController, FollowsAPathThatBendsWithinTheLookaheadInsteadOfTurningIntoTheCorner) {
+  // A block west of and below the robot (cells x < -0.2, y < 0.1; inflated by 0.2 m); the path goes 0.3 m north,
+  // then west along y = 0.35 over the block. The full lookahead point lies on the west leg, 0.93 rad off the
+  // heading: turning to it faces the block's corner, where every arc clips the margin (seen in a TurtleBot3
+  // arena, the robot rocking there for good). The nearer lookahead points lie ahead, up the first leg.
+  const auto map = window([](int gx, int gy) {
+    return gx >= -15 && gx <= -3 && gy >= -10 && gy <= 0 ? CellClass::NonTraversable : CellClass::Traversable;
+  });
+  const PurePursuitController c(PurePursuitController::Params{});
+  const std::vector<Vec2> path{{0.05, 0.05}, {0.05, 0.35}, {-1.50, 0.35}};
+  ASSERT_TRUE(map.isFree(path[0]));
+  const auto first = c.compute(Pose2(0.05, 0.05, M_PI / 2), path, map);
+  EXPECT_EQ(first.status, Status::Following);
+  EXPECT_GT(first.v_mps, 0.0);  // drives to the bend rather than turning on the spot
+  const Episode e = drive(c, Pose2(0.05, 0.05, M_PI / 2), path, map, 60);
+  ASSERT_EQ(e.last, Status::Reached) << "after " << e.frames << " frames";
+  EXPECT_FALSE(e.cut);
+  for (const Pose2& p : e.poses) EXPECT_TRUE(map.isFree(p.translation())) << p.x << ", " << p.y;
+}
+
 TEST(PurePursuitController, TurnsOnTheSpotWhenThePathIsBehind) {
   const auto map = window([](int, int) { return CellClass::Traversable; });
   const PurePursuitController c(PurePursuitController::Params{});
