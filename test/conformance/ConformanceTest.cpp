@@ -35,10 +35,11 @@ constexpr int kSeeds = 2;
 
 std::vector<std::string> worlds() {
   std::vector<std::string> w;
-  for (const char* s : {"bugtrap", "rooms", "forest", "lowwall", "slopes", "campus", "large"})
+  for (const char* s : {"bugtrap", "rooms", "forest", "lowwall", "slopes", "campus"})
     w.push_back(std::string("scene:") + s);
   for (int stage = 1; stage <= 4; ++stage)
     w.push_back("sdf/turtlebot3_dqn_stages/worlds/turtlebot3_dqn_stage" + std::to_string(stage) + ".world");
+  w.push_back("scene:large");  // 200 x 200 m: the slowest by far
   return w;
 }
 
@@ -139,10 +140,11 @@ TEST_P(Conformance, NeverCollidesAndTheRequiredPlannersReachEveryReachableGoal) 
 }
 
 std::vector<Param> params() {
+  // Seed-major, the large scene last: ctest runs them in this order, so a partial run covers every planner.
   std::vector<Param> p;
-  for (const std::string& planner : hitmap::planners::plannerNames())
+  for (int seed = 1; seed <= kSeeds; ++seed)
     for (const std::string& w : worlds())
-      for (int seed = 1; seed <= kSeeds; ++seed) p.emplace_back(planner, w, seed);
+      for (const std::string& planner : hitmap::planners::plannerNames()) p.emplace_back(planner, w, seed);
   return p;
 }
 
