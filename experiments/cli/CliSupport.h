@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "hitmap/world/World.h"
+
 namespace hitmap::cli {
 
 // Bad usage (unknown flag, missing argument): exit code 2, like hitmap::Error.
@@ -39,6 +41,10 @@ class Args {
   std::map<std::string, std::string> flags_;
   std::vector<std::pair<std::string, std::string>> ordered_;  // every (flag, value) as given
 };
+
+// Loads the world at uri; with --scen FILE.scen its queries become the scenario's, query --query K (default 0)
+// first. UsageError for --query without --scen; hitmap::Error naming the file for a K the file does not have.
+world::World loadWorldWithQueries(const Args& args, const std::string& uri);
 
 // Prints the command's result: the JSON object as the last line on stdout.
 void printJson(const nlohmann::json& j);

@@ -63,26 +63,6 @@ std::vector<double> parseNumbers(const std::string& flag, const std::string& s, 
   return v;
 }
 
-// The world with its queries; with --scen the scenario's, query K first (as `world render` does).
-world::World loadWorldAndQueries(const Args& args, const std::string& uri) {
-  world::World w = world::loadWorld(uri);
-  if (!args.has("--scen")) {
-    if (args.has("--query")) throw UsageError("--query needs --scen");
-    return w;
-  }
-  std::string path;
-  Options options;
-  world::splitUri(uri, path, options);
-  auto queries = world::loadMovingAiScenarios(args.get("--scen"), w, options.getDouble("cell_size", 1.0));
-  const long k = args.getInteger("--query", 0, 0);
-  if (k >= static_cast<long>(queries.size()))
-    throw Error(args.get("--scen") + ": --query " + std::to_string(k) + " is not a scenario line (file has " +
-                std::to_string(queries.size()) + ", counted from 0)");
-  std::rotate(queries.begin(), queries.begin() + k, queries.begin() + k + 1);
-  w.queries() = std::move(queries);
-  return w;
-}
-
 std::string describe(const Vec2& p) { return "(" + std::to_string(p.x()) + ", " + std::to_string(p.y()) + ")"; }
 
 std::string boundsText(const world::World& w) {
@@ -132,7 +112,7 @@ int navigateCommand(const std::vector<std::string>& argv) {
   const planners::ExplorationPlanner* planner_view = planner.get();  // the agent owns it from here
   navigation::NavigationAgent agent(config.agent, std::move(planner));
 
-  const world::World world = loadWorldAndQueries(args, uri);
+  const world::World world = loadWorldWithQueries(args, uri);
   for (const auto& warning : world.warnings()) std::cerr << "warning: " << warning << "\n";
   const world::WorldQuery* query = world.queries().empty() ? nullptr : &world.queries().front();
   if (!query && !(args.has("--start") && args.has("--goal")))

@@ -58,9 +58,9 @@ nlohmann::json describe(const world::World& w) {
           {"first_query", first}};
 }
 
-// Loads the world, and with --scen replaces its queries by the scenario's (query K first, for render).
-world::World loadWithQueries(const Args& args) {
-  const std::string uri = worldUri(args);
+}  // namespace
+
+world::World loadWorldWithQueries(const Args& args, const std::string& uri) {
   world::World w = world::loadWorld(uri);
   if (!args.has("--scen")) {
     if (args.has("--query")) throw UsageError("--query needs --scen");
@@ -80,7 +80,6 @@ world::World loadWithQueries(const Args& args) {
   return w;
 }
 
-}  // namespace
 
 int worldCommand(const std::vector<std::string>& argv) {
   const Args args(argv, {"--help"});
@@ -92,7 +91,7 @@ int worldCommand(const std::vector<std::string>& argv) {
   const std::string& verb = args.positionals()[0];
   if (verb == "info") {
     args.requireKnown({"--cell-size", "--scen"});
-    const world::World w = loadWithQueries(args);
+    const world::World w = loadWorldWithQueries(args, worldUri(args));
     for (const auto& warning : w.warnings()) std::cerr << "warning: " << warning << "\n";
     printJson(describe(w));
     return 0;
@@ -102,7 +101,7 @@ int worldCommand(const std::vector<std::string>& argv) {
     const std::string out = args.require("--out");
     const double ppm = args.getDouble("--pixels-per-m", 20.0);
     if (!(ppm > 0.0)) throw UsageError("--pixels-per-m must be positive");
-    const world::World w = loadWithQueries(args);
+    const world::World w = loadWorldWithQueries(args, worldUri(args));
     for (const auto& warning : w.warnings()) std::cerr << "warning: " << warning << "\n";
     const auto parent = std::filesystem::path(out).parent_path();
     if (!parent.empty() && !std::filesystem::is_directory(parent))

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "hitmap/common/Error.h"
+#include "hitmap/planners/common/PathGeometry.h"
 
 namespace hitmap::planners {
 
@@ -106,20 +107,10 @@ PurePursuitController::Command PurePursuitController::compute(const Pose2& T_O_B
     return c;
   }
 
-  // The point of the path nearest to the robot (segment by segment), then the lookahead point from there on.
-  std::size_t seg = 0;
-  double seg_t = 0.0, best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-    const Vec2 d = path[i + 1] - path[i];
-    const double len2 = d.squaredNorm();
-    const double t = len2 > 0.0 ? std::clamp((robot - path[i]).dot(d) / len2, 0.0, 1.0) : 0.0;
-    const double dist = (path[i] + t * d - robot).norm();
-    if (dist < best) {
-      best = dist;
-      seg = i;
-      seg_t = t;
-    }
-  }
+  // The point of the path nearest to the robot, then the lookahead point from there on.
+  const PathPoint nearest = nearestOnPath(path, robot);
+  const std::size_t seg = nearest.segment;
+  const double seg_t = nearest.t;
   // The point of the path at `lookahead` from the robot, from the nearest point on (else the path's end).
   auto pointAhead = [&](double lookahead) {
     for (std::size_t i = seg; i + 1 < path.size(); ++i) {

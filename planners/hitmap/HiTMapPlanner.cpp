@@ -7,6 +7,7 @@
 
 #include "hitmap/common/Error.h"
 #include "hitmap/planners/common/GridSearch.h"
+#include "hitmap/planners/common/PathGeometry.h"
 
 namespace hitmap::planners {
 
@@ -16,18 +17,7 @@ constexpr double kStallRadiusM = 0.3;  // as the view planners' MotionWatch
 
 // The rest of `path` from the robot on: from the waypoint after the path point nearest to the robot.
 std::vector<Vec2> remainingPath(const std::vector<Vec2>& path, const Vec2& robot) {
-  std::size_t seg = 0;
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-    const Vec2 d = path[i + 1] - path[i];
-    const double len2 = d.squaredNorm();
-    const double t = len2 > 0.0 ? std::clamp((robot - path[i]).dot(d) / len2, 0.0, 1.0) : 0.0;
-    const double dist = (path[i] + t * d - robot).norm();
-    if (dist < best) {
-      best = dist;
-      seg = i;
-    }
-  }
+  const std::size_t seg = nearestOnPath(path, robot).segment;
   std::vector<Vec2> rest{robot};
   rest.insert(rest.end(), path.begin() + static_cast<std::ptrdiff_t>(std::min(seg + 1, path.size() - 1)), path.end());
   return rest;

@@ -20,11 +20,7 @@ using nlohmann::json;
 namespace {
 
 std::filesystem::path scratchDir() {
-  static const std::filesystem::path dir = [] {
-    auto d = std::filesystem::temp_directory_path() / ("hitmap_cli_test_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
+  static const std::filesystem::path dir = hitmap::test::scratchDirectory("cli_test");
   return dir;
 }
 

@@ -16,11 +16,7 @@ using nlohmann::json;
 namespace {
 
 std::filesystem::path scratchDir() {
-  static const std::filesystem::path dir = [] {
-    auto d = std::filesystem::temp_directory_path() / ("hitmap_mapping_bench_test_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
+  static const std::filesystem::path dir = hitmap::test::scratchDirectory("mapping_bench_test");
   return dir;
 }
 

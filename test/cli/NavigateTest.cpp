@@ -22,11 +22,7 @@ using nlohmann::json;
 namespace {
 
 std::filesystem::path scratchDir() {
-  static const std::filesystem::path dir = [] {
-    auto d = std::filesystem::temp_directory_path() / ("hitmap_navigate_test_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
+  static const std::filesystem::path dir = hitmap::test::scratchDirectory("navigate_test");
   return dir;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -11,6 +12,14 @@
 #include <vector>
 
 namespace hitmap::test {
+
+// A scratch directory for one test program, made once: <tmp>/hitmap_<name>_<pid> (the pid keeps parallel runs of
+// the same program apart).
+inline std::filesystem::path scratchDirectory(const std::string& name) {
+  auto d = std::filesystem::temp_directory_path() / ("hitmap_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(d);
+  return d;
+}
 
 struct CommandResult {
   int exit_code = -1;
