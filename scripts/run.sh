@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# The main job: installs what is missing, builds Release, and renders every procedural scene and every
-# world in ../shared/data to results/worlds/ (PNG per world, world info JSON, and an index).
-# Later issues turn this into the paper reproduction.
+# The main job: installs what is missing, builds Release, renders every procedural scene and every world in
+# ../shared/data to results/worlds/ (PNG per world, world info JSON, and an index), then runs the paper's bug
+# trap with every planner (hitmap navigate, seed 1) into results/bugtrap/<planner>/ (summary.json, frames.csv,
+# map.png, run.log) and tabulates them in results/bugtrap/summary.md.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root/scripts/install-deps.sh"
@@ -40,4 +41,20 @@ for w in "${worlds[@]}"; do
 done
 mv "$index" "$out/index.jsonl"
 echo "run: ${#worlds[@]} worlds, $failures failed; pictures and JSON in $out"
+
+# The bug trap, every planner (the paper's Fig. 5 comparison, DESIGN 6).
+bug="$root/results/bugtrap"
+mkdir -p "$bug"
+for planner in hitmap gem_costmap frontier nbv aep ompl:RRTConnect example_greedy; do
+  dir="$bug/${planner//:/_}"
+  if "$hitmap" navigate --world scene:bugtrap --planner "$planner" --seed 1 --out "$dir" > "$dir.stdout" 2> "$dir.stderr"; then
+    python3 -c "import json,sys; j=json.loads(open(sys.argv[1]).read().strip().splitlines()[-1]); print('  %-16s %-8s %5d frames %7.1f m  %s' % (j['planner'], j['termination'], j['frames'], j['path_length_m'], sys.argv[2]))" \
+      "$dir.stdout" "$dir/map.png"
+  else
+    failures=$((failures + 1))
+    echo "  bugtrap $planner: FAILED ($(tail -n 1 "$dir.stderr"))" >&2
+  fi
+done
+python3 "$root/scripts/runs_table.py" "$bug"/*/summary.json > "$bug/summary.md"
+echo "run: bug trap comparison in $bug/summary.md"
 [[ $failures -eq 0 ]]
