@@ -16,6 +16,7 @@
 #include "Profiles.h"
 #include "hitmap/common/Error.h"
 #include "hitmap/common/Rng.h"
+#include "hitmap/common/Statistics.h"
 #include "hitmap/common/Timer.h"
 #include "hitmap/hitmap/LocalMapper.h"
 #include "hitmap/io/AtomicFile.h"
@@ -62,16 +63,6 @@ Pose2 parseStart(const std::string& s) {
   }
   if (v.size() != 2 && v.size() != 3) throw UsageError("--start '" + s + "' is not X,Y or X,Y,YAW");
   return Pose2(v[0], v[1], v.size() == 3 ? v[2] : 0.0);
-}
-
-// Linear-interpolated quantile of the values (copied, sorted).
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
 // True if the arc driven with (v, w) from pose for t_s seconds crosses a blocked cell (sampled every 2 cm).

@@ -11,6 +11,7 @@
 #include <limits>
 #include <sstream>
 
+#include "hitmap/common/Statistics.h"
 #include "hitmap/io/AtomicFile.h"
 
 namespace hitmap::navigation {
@@ -20,16 +21,6 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-// Linearly interpolated quantile (0 for no values).
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
 
 void addEvent(std::string& events, const char* e) {
   if (!events.empty()) events += '|';
