@@ -21,6 +21,11 @@ void requirePositive(double v, const char* key) {
   }
 }
 
+void requireNonNegative(double v, const char* key) {
+  if (!(v >= 0.0) || !std::isfinite(v))
+    throw Error(std::string("PurePursuitController: ") + key + " must be finite and >= 0");
+}
+
 }  // namespace
 
 Pose2 driveArc(const Pose2& from, double v, double w, double t) {
@@ -40,12 +45,9 @@ PurePursuitController::PurePursuitController(const Params& p) : params_(p) {
   requirePositive(p.slow_down_s, "slow_down_s");
   requirePositive(p.horizon_s, "horizon_s");
   requirePositive(p.check_step_m, "check_step_m");
-  if (!(p.blocked_turn_rps >= 0.0) || !std::isfinite(p.blocked_turn_rps))
-    throw Error("PurePursuitController: blocked_turn_rps must be finite and >= 0");
-  if (!(p.near_radius_m >= 0.0) || !std::isfinite(p.near_radius_m))
-    throw Error("PurePursuitController: near_radius_m must be finite and >= 0");
-  if (!(p.start_free_radius_m >= 0.0) || !std::isfinite(p.start_free_radius_m))
-    throw Error("PurePursuitController: start_free_radius_m must be finite and >= 0");
+  requireNonNegative(p.blocked_turn_rps, "blocked_turn_rps");
+  requireNonNegative(p.near_radius_m, "near_radius_m");
+  requireNonNegative(p.start_free_radius_m, "start_free_radius_m");
 }
 
 bool PurePursuitController::arcIsFree(const Pose2& T_O_B, double v, double w, double duration_s,
@@ -132,20 +134,21 @@ PurePursuitController::Command PurePursuitController::compute(const Pose2& T_O_B
   double alpha = 0.0;
   auto turnOnTheSpot = [&](Status status) {
     c.v_mps = 0.0;
-    c.w_rps = std::clamp(params_.turn_gain * alpha, -w_max, w_max);
     // Blocked: turn slowly towards the nearest point tried, to look around and to find the heading in between
     // from which an arc is free (a full turn to the near point would swing back past it: from there the far point
     // asks to turn the other way, and the robot rocks between the two headings).
-    if (status == Status::Blocked) c.w_rps = std::copysign(params_.blocked_turn_rps, alpha == 0.0 ? 1.0 : alpha);
+    c.w_rps = status == Status::Blocked ? std::copysign(params_.blocked_turn_rps, alpha == 0.0 ? 1.0 : alpha)
+                                        : std::clamp(params_.turn_gain * alpha, -w_max, w_max);
     c.status = status;
     return c;
   };
   // The full lookahead point first, then nearer ones: a path that bends within the lookahead (round a pillar, into
   // a door) is followed to the bend instead of turning towards a point beyond it, into the corner.
+  const Vec2 full_target = pointAhead(params_.lookahead_m);
   double full_alpha = 0.0;
   bool full_off_heading = false;
   for (const double fraction : {1.0, 0.5, 0.25}) {
-    const Vec2 p_B = T_O_B.inverse() * pointAhead(params_.lookahead_m * fraction);
+    const Vec2 p_B = T_O_B.inverse() * (fraction >= 1.0 ? full_target : pointAhead(params_.lookahead_m * fraction));
     const double a = std::atan2(p_B.y(), p_B.x());
     if (fraction >= 1.0) full_alpha = a;
     if (std::abs(a) > params_.rotate_in_place_rad) {
@@ -181,7 +184,7 @@ PurePursuitController::Command PurePursuitController::compute(const Pose2& T_O_B
   }
   // No pursuit arc is free (a passage the lookahead arcs clip): sample arcs at half speed over the turn rates and
   // take the free one that ends nearest to the lookahead point, if it gets nearer than the robot is (DWA-like).
-  const Vec2 target = pointAhead(params_.lookahead_m);
+  const Vec2& target = full_target;
   const double now = (target - robot).norm();
   double best_d = now - params_.check_step_m;
   const double v_try = 0.5 * std::min(params_.max_linear_mps, std::max(to_goal / params_.slow_down_s, 0.05));
