@@ -40,6 +40,13 @@ std::int64_t GridSearch::nearestFreeCell(const map::OccupancyGrid& map, map::Fre
   return best;
 }
 
+std::int64_t GridSearch::cellOrNearestFree(const map::OccupancyGrid& map, map::FreeMask mask, const Vec2& p_O,
+                                           double radius_m) {
+  int ix = 0, iy = 0;
+  if (map.grid.cellOf(p_O, ix, iy) && map.isFree(p_O, mask)) return static_cast<std::int64_t>(map.grid.index(ix, iy));
+  return nearestFreeCell(map, mask, p_O, radius_m);
+}
+
 bool GridSearch::search(const map::OccupancyGrid& map, map::FreeMask mask, const Vec2& start_O, double start_radius_m,
                         std::int64_t goal) {
   const map::WindowGrid& g = map.grid;
@@ -49,12 +56,7 @@ bool GridSearch::search(const map::OccupancyGrid& map, map::FreeMask mask, const
   closed_.assign(n, 0);
   const std::vector<std::uint8_t>& free = map.mask(mask);
   if (free.size() != n || n == 0) return false;
-  std::int64_t start = -1;
-  int sx = 0, sy = 0;
-  if (g.cellOf(start_O, sx, sy) && free[g.index(sx, sy)])
-    start = static_cast<std::int64_t>(g.index(sx, sy));
-  else
-    start = nearestFreeCell(map, mask, start_O, start_radius_m);
+  const std::int64_t start = cellOrNearestFree(map, mask, start_O, start_radius_m);
   if (start < 0) return false;
   start_O_ = start_O;
   start_cell_ = static_cast<std::uint32_t>(start);

@@ -33,6 +33,10 @@ class GridSearch {
   // The free cell nearest to p_O within radius_m (by centre distance), or -1.
   static std::int64_t nearestFreeCell(const map::OccupancyGrid& map, map::FreeMask mask, const Vec2& p_O,
                                       double radius_m);
+  // The cell holding p_O when it is free, else nearestFreeCell(map, mask, p_O, radius_m) (a goal inside an
+  // inflated margin, like global_planner's default_tolerance).
+  static std::int64_t cellOrNearestFree(const map::OccupancyGrid& map, map::FreeMask mask, const Vec2& p_O,
+                                        double radius_m);
 
  private:
   bool search(const map::OccupancyGrid& map, map::FreeMask mask, const Vec2& start_O, double start_radius_m,

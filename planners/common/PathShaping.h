@@ -1,15 +1,18 @@
 #pragma once
 
+#include <cstdint>
+#include <string>
 #include <vector>
 
 #include "hitmap/common/Types.h"
+#include "hitmap/io/ParamTable.h"
 #include "hitmap/map/OccupancyGrid.h"
 #include "hitmap/planners/ExplorationPlanner.h"
 
 namespace hitmap::planners {
 
-// Two ways the grid baselines (gem_costmap, frontier) shape the paths they hand to the shared controller, standing
-// in for move_base's inflation cost and DWA's corner handling.
+// Three ways the grid baselines (gem_costmap, frontier) shape the paths they hand to the shared controller, standing
+// in for move_base's inflation cost, DWA's corner handling and its recovery behaviours.
 
 // `out` = `in` with the cells within `cells` (8-neighbourhood steps) of a cell that is not free_optimistic (an
 // inflated obstacle) removed from free, free_optimistic and free_cautious; unknown space does not grow. Cells at
@@ -37,5 +40,57 @@ class CornerRecovery {
   std::vector<Vec2> leg_;
   int frames_left_ = 0;
 };
+
+// Where the shared controller stopped a plan at the robot: Reached with the plan cut at space the local map does not
+// show free (the controller drives only as far as the map shows room). Cells the camera cannot see stay that way
+// while the robot stands - those within its minimum range, those a wall or a drop hides - so a planner that is
+// optimistic about them plans the same path again and the robot stands for ever (move_base would clear or rotate
+// and then abort). The baselines block a disc there and plan around it: the disc of radius_m lies on the last plan
+// just past the cut (its near edge at the cut point). It is released when the local map shows the whole disc
+// cautious-free (the robot saw the place from elsewhere), else after hold_frames frames. Beside a drop the spots
+// pile up along the edge until the plan goes round (to a ramp).
+//
+// Use per step: update() with the frame, the controller's feedback on the plan given to remember() last and the
+// local map; paint() into the grid the search runs on while any spot is active; remember() the new plan.
+class BlockedSpots {
+ public:
+  struct Params {
+    double radius_m = 0.3;
+    int hold_frames = 300;
+    double robot_keep_m = 0.15;  // cells this near the robot stay as they are (its start cell)
+  };
+  struct Spot {
+    Vec2 center_O = Vec2::Zero();
+    std::uint32_t until_frame = 0;  // active while frame < until_frame
+  };
+
+  BlockedSpots() = default;
+  // Throws hitmap::Error for a radius that is not finite and > 0 or hold_frames < 1.
+  explicit BlockedSpots(const Params& params);
+
+  // Drops the spots that expired or that `local` (the shared local map; nullptr: none) shows cautious-free, then adds
+  // one when `feedback` says Reached at a cut.
+  void update(std::uint32_t frame, const ControlFeedback& feedback, const map::OccupancyGrid* local);
+  // Cells within a spot (centre distance <= radius_m), except those within robot_keep_m of robot_O, stop being
+  // free in every mask; their class stays.
+  void paint(map::OccupancyGrid& grid, const Vec2& robot_O) const;
+  void remember(const std::vector<Vec2>& plan_O) { last_plan_ = plan_O; }
+  bool active() const { return !spots_.empty(); }
+  const std::vector<Spot>& spots() const { return spots_; }
+  void clear() {
+    spots_.clear();
+    last_plan_.clear();
+  }
+
+ private:
+  // Every point of the disc at the grid's spacing is cautious-free in `local` (false where it leaves the window).
+  bool discIsCautiousFree(const map::OccupancyGrid& local, const Vec2& center_O) const;
+
+  Params params_;
+  std::vector<Spot> spots_;
+  std::vector<Vec2> last_plan_;
+};
+
+void bindParams(io::ParamTable& table, const std::string& prefix, BlockedSpots::Params& p);
 
 }  // namespace hitmap::planners

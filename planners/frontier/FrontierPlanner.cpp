@@ -17,7 +17,7 @@ void requireFinite(double v, bool positive, const char* field) {
 
 }  // namespace
 
-FrontierPlanner::FrontierPlanner(const Params& p) : params_(p) {
+FrontierPlanner::FrontierPlanner(const Params& p) : params_(p), spots_(p.blocked) {
   requireFinite(p.potential_scale, false, "potential_scale");
   requireFinite(p.gain_scale, false, "gain_scale");
   if (p.potential_scale + p.gain_scale <= 0.0) throw Error("FrontierPlanner: potential_scale and gain_scale are both 0");
@@ -31,6 +31,7 @@ FrontierPlanner::FrontierPlanner(const Params& p) : params_(p) {
   requireFinite(p.margin_m, false, "margin_m");
   if (p.grow_cells < 1 || p.grow_cells > 4096) throw Error("FrontierPlanner: grow_cells must be in 1..4096");
   if (p.clearance_cells < 0 || p.clearance_cells > 10) throw Error("FrontierPlanner: clearance_cells must be in 0..10");
+  requireFinite(p.goal_radius_m, false, "goal_radius_m");
 }
 
 void bindParams(io::ParamTable& t, const std::string& prefix, FrontierPlanner::Params& p) {
@@ -47,12 +48,16 @@ void bindParams(io::ParamTable& t, const std::string& prefix, FrontierPlanner::P
   HITMAP_PARAM(t, prefix, p, grow_cells, "the costmap window grows in steps of this many cells");
   HITMAP_PARAM(t, prefix, p, follow_corrections, "re-fuse the global map after loop corrections");
   HITMAP_PARAM(t, prefix, p, clearance_cells, "cells a path keeps off the inflated obstacles when it can (0: none)");
+  HITMAP_PARAM(t, prefix, p, goal_radius_m, "a goal cell this near when the goal's own cell is not free");
+  bindParams(t, prefix + ".blocked", p.blocked);
 }
 
 void FrontierPlanner::clear() {
   costmap_.reset();
   clear_ = {};
+  blocked_ = {};
   recovery_.clear();
+  spots_.clear();
   times_ = {};
   blacklist_.clear();
   target_.reset();
@@ -120,9 +125,11 @@ Plan FrontierPlanner::step(const PlannerInput& in) {
   });
 
   const Timer t;
+  spots_.update(in.frame, in.last_control, in.map ? &in.map->occupancy() : nullptr);
   Plan plan = decide(in);
   if (!plan.waypoints_O.empty()) recovery_.apply(in, plan.waypoints_O);
   else recovery_.clear();
+  spots_.remember(plan.waypoints_O);
   times_.plan_ms = t.elapsedMs();
   return plan;
 }
@@ -130,8 +137,14 @@ Plan FrontierPlanner::step(const PlannerInput& in) {
 Plan FrontierPlanner::decide(const PlannerInput& in) {
   Plan plan;
   plan.mode = "none";
-  const map::OccupancyGrid& occ = costmap_->occupancy();
   const Vec2 robot = in.T_O_B.translation();
+  const map::OccupancyGrid* costmap = &costmap_->occupancy();
+  if (spots_.active()) {
+    blocked_ = *costmap;
+    spots_.paint(blocked_, robot);
+    costmap = &blocked_;
+  }
+  const map::OccupancyGrid& occ = *costmap;
 
   // The controller stopped near the last target (at a cut plan's end, or blocked): going there did not clear it.
   if (target_) {
@@ -157,10 +170,11 @@ Plan FrontierPlanner::decide(const PlannerInput& in) {
     if (m == nullptr || !search_.distances(*m, map::FreeMask::Strict, robot, params_.start_radius_m)) continue;
     const std::vector<float>& dist = search_.distanceField();
 
-    // The goal through known free space.
-    int gx = 0, gy = 0;
-    if (m->grid.cellOf(in.goal_O, gx, gy)) {
-      const std::uint32_t goal_cell = static_cast<std::uint32_t>(m->grid.index(gx, gy));
+    // The goal through known free space (its cell, or the nearest free one within goal_radius_m).
+    const std::int64_t goal_at =
+        GridSearch::cellOrNearestFree(*m, map::FreeMask::Strict, in.goal_O, params_.goal_radius_m);
+    if (goal_at >= 0) {
+      const std::uint32_t goal_cell = static_cast<std::uint32_t>(goal_at);
       if (std::isfinite(dist[goal_cell])) {
         plan.waypoints_O = search_.pathTo(*m, map::FreeMask::Strict, goal_cell);
         if (!plan.waypoints_O.empty()) {

@@ -39,7 +39,11 @@ namespace hitmap::planners {
 // - when every frontier is blacklisted it forgets the blacklist and tries again (explore_lite stops: "done").
 //   No frontier at all: an empty plan, mode "none" (the robot turns on the spot);
 // - like gem_costmap, the search runs first on the costmap with obstacles grown by clearance_cells (instead of
-//   move_base's inflation cost), and the shared CornerRecovery holds the first leg after the controller is Blocked.
+//   move_base's inflation cost), and the shared CornerRecovery holds the first leg after the controller is Blocked;
+//   BlockedSpots block where the controller stopped a plan at the robot (the local map showing no room where the
+//   global one does);
+// - a goal inside an inflated margin counts as reached through the nearest free cell within goal_radius_m (then
+//   straight on: the controller goes as far as the local map allows).
 class FrontierPlanner : public ExplorationPlanner {
  public:
   struct Params {
@@ -55,6 +59,8 @@ class FrontierPlanner : public ExplorationPlanner {
     int grow_cells = 32;                // the costmap window grows in steps of this
     bool follow_corrections = true;     // re-fuse the global map after HiTMap's loop corrections
     int clearance_cells = 1;            // cells a path keeps off the inflated obstacles when it can (0: none)
+    double goal_radius_m = 0.3;         // a goal cell this near when the goal's own cell is not free
+    BlockedSpots::Params blocked;       // where the controller stopped the plan at the robot
   };
 
   // The chosen frontier target.
@@ -93,8 +99,10 @@ class FrontierPlanner : public ExplorationPlanner {
 
   Params params_;
   std::unique_ptr<GlobalCostmap> costmap_;
-  map::OccupancyGrid clear_;  // the costmap kept clear of obstacles (keepClearOfObstacles)
+  map::OccupancyGrid clear_;    // the costmap kept clear of obstacles (keepClearOfObstacles)
+  map::OccupancyGrid blocked_;  // the costmap with the blocked spots painted in, while there are any
   CornerRecovery recovery_;
+  BlockedSpots spots_;
   GridSearch search_;
   PlannerTimes times_;
   std::vector<Vec2> blacklist_;

@@ -32,7 +32,11 @@ namespace hitmap::planners {
 // - instead of navfn's inflation cost (which keeps paths off obstacles), the A* first runs on the costmap with the
 //   inflated obstacles grown by clearance_cells (keepClearOfObstacles), and on the costmap itself only when that
 //   finds no path: a path hugging the inflated margin leaves the controller no room to cut a corner;
-// - after the controller reports Blocked, CornerRecovery sends only the plan's first leg for a while.
+// - after the controller reports Blocked, CornerRecovery sends only the plan's first leg for a while; where it
+//   stopped the plan at the robot (Reached at a cut), BlockedSpots block that place for a while (move_base would
+//   rotate, clear its costmaps and abort);
+// - a goal inside an inflated margin is planned to the nearest free cell within goal_radius_m, then straight on
+//   (global_planner's default_tolerance; the controller goes as far as the local map allows).
 class GemCostmapPlanner : public ExplorationPlanner {
  public:
   struct Params {
@@ -41,6 +45,8 @@ class GemCostmapPlanner : public ExplorationPlanner {
     int grow_cells = 32;             // the window grows in steps of this
     bool follow_corrections = true;  // re-fuse the global map after HiTMap's loop corrections (GEM does)
     int clearance_cells = 1;         // cells a path keeps off the inflated obstacles when it can (0: none)
+    double goal_radius_m = 0.3;      // a goal cell this near when the goal's own cell is not free
+    BlockedSpots::Params blocked;    // where the controller stopped the plan at the robot
   };
 
   // Throws hitmap::Error naming the first invalid field.
@@ -54,18 +60,22 @@ class GemCostmapPlanner : public ExplorationPlanner {
   const map::OccupancyGrid* globalMap() const override { return costmap_ ? &costmap_->occupancy() : nullptr; }
 
   const GlobalCostmap* costmap() const { return costmap_.get(); }
+  const BlockedSpots& blockedSpots() const { return spots_; }
 
   // The decision rule: A* from the robot to the goal on `map` with unknown cells counted as free, on `clear` (the
   // map with its obstacles grown, see keepClearOfObstacles) first when given; the plan is the path (mode "goal"),
-  // or empty with mode "none" when there is none.
+  // or empty with mode "none" when there is none. A goal whose cell is not free: the nearest free cell within
+  // goal_radius_m instead, and the goal itself appended to the path.
   static Plan planOn(GridSearch& search, const map::OccupancyGrid& map, const map::OccupancyGrid* clear,
-                     const Vec2& robot_O, const Vec2& goal_O, double start_radius_m);
+                     const Vec2& robot_O, const Vec2& goal_O, double start_radius_m, double goal_radius_m);
 
  private:
   Params params_;
   std::unique_ptr<GlobalCostmap> costmap_;  // made on the first step, from the shared local map's parameters
-  map::OccupancyGrid clear_;  // the costmap kept clear of obstacles by clearance_cells (buffers reused)
+  map::OccupancyGrid clear_;    // the costmap kept clear of obstacles by clearance_cells (buffers reused)
+  map::OccupancyGrid blocked_;  // the costmap with the blocked spots painted in, while there are any
   CornerRecovery recovery_;
+  BlockedSpots spots_;
   GridSearch search_;
   PlannerTimes times_;
 };

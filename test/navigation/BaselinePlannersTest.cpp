@@ -169,7 +169,7 @@ TEST(GemCostmapPlanner, PlansThroughUnknownSpaceToTheGoal) {
   });
   hitmap::planners::GridSearch search;
   const Vec2 robot(1.0, 1.0), goal(5.0, 1.0);
-  auto plan = GemCostmapPlanner::planOn(search, open, nullptr, robot, goal, 0.5);
+  auto plan = GemCostmapPlanner::planOn(search, open, nullptr, robot, goal, 0.5, 0.3);
   EXPECT_EQ(plan.mode, "goal");
   ASSERT_GE(plan.waypoints_O.size(), 3u);
   EXPECT_EQ(plan.waypoints_O.front(), robot);
@@ -192,9 +192,101 @@ TEST(GemCostmapPlanner, PlansThroughUnknownSpaceToTheGoal) {
     if (ix >= 20 && ix < 23) return CellClass::NonTraversable;
     return ix < 20 ? CellClass::Traversable : CellClass::Unknown;
   });
-  plan = GemCostmapPlanner::planOn(search, closed, nullptr, robot, goal, 0.5);
+  plan = GemCostmapPlanner::planOn(search, closed, nullptr, robot, goal, 0.5, 0.3);
   EXPECT_EQ(plan.mode, "none");
   EXPECT_TRUE(plan.waypoints_O.empty());
+}
+
+// global_planner's default_tolerance: a goal inside an inflated margin is planned to the nearest free cell within
+// goal_radius_m, and the goal itself is appended (the controller goes as far as the local map allows).
+TEST(GemCostmapPlanner, PlansToTheNearestFreeCellOfAGoalInsideAMargin) {
+  // 40 x 40 cells of 0.1 m, all known traversable but for an obstacle cell at (20, 20): inflated by the 0.2 m
+  // radius, the cells whose centres lie within 0.2 m of it are not free.
+  const auto map = hitmap::test::makeMap(40, 0.1, {0, 0}, [](int ix, int iy) {
+    return ix == 20 && iy == 20 ? CellClass::NonTraversable : CellClass::Traversable;
+  });
+  hitmap::planners::GridSearch search;
+  const Vec2 robot(0.55, 2.05), goal(2.05, 2.25);  // goal: the centre of cell (20, 22), 0.2 m above the obstacle's
+  ASSERT_FALSE(map.isFree(goal, hitmap::map::FreeMask::Optimistic));
+  auto plan = GemCostmapPlanner::planOn(search, map, nullptr, robot, goal, 0.5, 0.3);
+  EXPECT_EQ(plan.mode, "goal");
+  ASSERT_GE(plan.waypoints_O.size(), 3u);
+  EXPECT_EQ(plan.waypoints_O.back(), goal);
+  const Vec2 last_free = plan.waypoints_O[plan.waypoints_O.size() - 2];
+  EXPECT_TRUE(map.isFree(last_free, hitmap::map::FreeMask::Optimistic));
+  EXPECT_NEAR((last_free - goal).norm(), 0.1, 1e-9);  // the free cell (20, 23) or a side neighbour, 0.1 m away
+  // No tolerance: no plan.
+  plan = GemCostmapPlanner::planOn(search, map, nullptr, robot, goal, 0.5, 0.0);
+  EXPECT_EQ(plan.mode, "none");
+}
+
+// Where the controller stopped a plan at the robot (Reached at a cut), a disc just past the cut stops being free,
+// until the local map shows it cautious-free or hold_frames pass; cells by the robot are never blocked.
+TEST(BaselinePlanners, BlockedSpotsBlockWhereTheControllerStoppedThePlan) {
+  using hitmap::planners::BlockedSpots;
+  using hitmap::planners::ControlFeedback;
+  BlockedSpots::Params bp;
+  bp.radius_m = 0.3;
+  bp.hold_frames = 5;
+  BlockedSpots spots(bp);
+  const auto known = hitmap::test::makeMap(40, 0.1, {0, 0}, [](int, int) { return CellClass::Traversable; });
+  const auto unknown = hitmap::test::makeMap(40, 0.1, {0, 0}, [](int ix, int) {
+    return ix < 15 ? CellClass::Traversable : CellClass::Unknown;
+  });
+  const Vec2 robot(1.35, 2.0);
+  spots.remember({robot, Vec2(1.5, 2.0), Vec2(3.5, 2.0)});
+
+  ControlFeedback following;
+  following.status = ControlFeedback::Status::Following;
+  spots.update(1, following, &unknown);
+  EXPECT_FALSE(spots.active());
+
+  ControlFeedback stopped;
+  stopped.status = ControlFeedback::Status::Reached;
+  stopped.cut = true;
+  stopped.cut_at_O = Vec2(1.4, 2.0);
+  spots.update(2, stopped, &unknown);
+  ASSERT_EQ(spots.spots().size(), 1u);
+  EXPECT_NEAR((spots.spots()[0].center_O - Vec2(1.7, 2.0)).norm(), 0.0, 1e-9);  // radius_m on along the plan
+
+  hitmap::map::OccupancyGrid painted = known;
+  spots.paint(painted, robot);
+  const auto& g = painted.grid;
+  int blocked = 0;
+  for (int iy = 0; iy < g.size; ++iy)
+    for (int ix = 0; ix < g.size; ++ix) {
+      const std::size_t i = g.index(ix, iy);
+      const Vec2 c = g.cellCenter(ix, iy);
+      const bool in_disc = (c - Vec2(1.7, 2.0)).norm() <= 0.3 && (c - robot).norm() > bp.robot_keep_m;
+      SCOPED_TRACE(::testing::Message() << "cell " << ix << "," << iy);
+      EXPECT_EQ(painted.free_optimistic[i] == 0, in_disc || known.free_optimistic[i] == 0);
+      EXPECT_EQ(painted.free[i] == 0, in_disc || known.free[i] == 0);
+      EXPECT_EQ(painted.classes[i], known.classes[i]);
+      blocked += in_disc;
+    }
+  EXPECT_GT(blocked, 20);
+  EXPECT_TRUE(painted.isFree(robot, hitmap::map::FreeMask::Optimistic));
+
+  // Still unknown: kept until hold_frames pass (frame 2 + 5).
+  spots.update(6, following, &unknown);
+  EXPECT_TRUE(spots.active());
+  spots.update(7, following, &unknown);
+  EXPECT_FALSE(spots.active());
+
+  // Seen free: released at once.
+  spots.remember({robot, Vec2(1.5, 2.0), Vec2(3.5, 2.0)});
+  spots.update(8, stopped, &unknown);
+  ASSERT_TRUE(spots.active());
+  spots.update(9, following, &known);
+  EXPECT_FALSE(spots.active());
+
+  // A plan that ends at the cut has nothing to go round.
+  spots.remember({robot, Vec2(1.4, 2.0)});
+  spots.update(10, stopped, &unknown);
+  EXPECT_FALSE(spots.active());
+
+  EXPECT_THROW(BlockedSpots({0.0, 5, 0.15}), hitmap::Error);
+  EXPECT_THROW(BlockedSpots({0.3, 0, 0.15}), hitmap::Error);
 }
 
 // The baselines' path clearance: free cells within one 8-neighbour step of an inflated obstacle (or of the window's
@@ -273,6 +365,18 @@ TEST(BaselinePlanners, RefuseBadParamsNamingTheField) {
               p.grow_cells = 0;
               GemCostmapPlanner x(p);
             }).find("GemCostmapPlanner: grow_cells must be in 1..4096"),
+            std::string::npos);
+  EXPECT_NE(errorOf([] {
+              GemCostmapPlanner::Params p;
+              p.goal_radius_m = -0.1;
+              GemCostmapPlanner x(p);
+            }).find("GemCostmapPlanner: goal_radius_m must be finite and >= 0"),
+            std::string::npos);
+  EXPECT_NE(errorOf([] {
+              FrontierPlanner::Params p;
+              p.blocked.hold_frames = 0;
+              FrontierPlanner x(p);
+            }).find("BlockedSpots: hold_frames must be >= 1"),
             std::string::npos);
 
   // Through the registry: the bound keys reach the fields, and make() refuses the bad value.
