@@ -60,3 +60,4 @@ frontiers:
 initial_ground_radius_m: 0.0             # unknown cells this near the first pose are assumed ground (0: off)
 initial_ground_sigma_m: 0.02             # standard deviation of that assumed ground
 remember_seen: true                      # cells the rolling window forgot make no frontier (map::SeenMask)
+hide_unknown_beside_obstacles: true      # unknown cells next to an obstacle count as hidden for the mask the controller drives on

@@ -16,6 +16,24 @@ constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
 
 }  // namespace
 
+namespace {
+
+// The straight line a-b passes a NonTraversable cell (sampled at a quarter cell): a free cell behind a wall or a
+// blocked spot is no way out of an inflated margin.
+bool crossesObstacle(const map::OccupancyGrid& map, const Vec2& a, const Vec2& b) {
+  const double step = 0.25 * map.grid.resolution_m;
+  const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
+  for (int k = 0; k <= n; ++k) {
+    int ix = 0, iy = 0;
+    if (map.grid.cellOf(a + (b - a) * (static_cast<double>(k) / n), ix, iy) &&
+        map.classes[map.grid.index(ix, iy)] == map::CellClass::NonTraversable)
+      return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 std::int64_t GridSearch::nearestFreeCell(const map::OccupancyGrid& map, map::FreeMask mask, const Vec2& p_O,
                                          double radius_m) {
   const map::WindowGrid& g = map.grid;
@@ -32,7 +50,7 @@ std::int64_t GridSearch::nearestFreeCell(const map::OccupancyGrid& map, map::Fre
       const std::size_t i = g.index(ix, iy);
       if (!free[i]) continue;
       const double d = (g.cellCenter(ix, iy) - p_O).norm();
-      if (d <= best_d && (best < 0 || d < best_d)) {
+      if (d <= best_d && (best < 0 || d < best_d) && !crossesObstacle(map, p_O, g.cellCenter(ix, iy))) {
         best_d = d;
         best = static_cast<std::int64_t>(i);
       }

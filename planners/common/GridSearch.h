@@ -30,7 +30,8 @@ class GridSearch {
   // After distances(): the path to cell `target` (window index; empty when unreachable), shortened as above.
   std::vector<Vec2> pathTo(const map::OccupancyGrid& map, map::FreeMask mask, std::uint32_t target) const;
 
-  // The free cell nearest to p_O within radius_m (by centre distance), or -1.
+  // The free cell nearest to p_O within radius_m (by centre distance) whose straight line from p_O passes no
+  // NonTraversable cell, or -1.
   static std::int64_t nearestFreeCell(const map::OccupancyGrid& map, map::FreeMask mask, const Vec2& p_O,
                                       double radius_m);
   // The cell holding p_O when it is free, else nearestFreeCell(map, mask, p_O, radius_m) (a goal inside an

@@ -67,22 +67,28 @@ BlockedSpots::BlockedSpots(const Params& p) : params_(p) {
 }
 
 void bindParams(io::ParamTable& t, const std::string& prefix, BlockedSpots::Params& p) {
-  HITMAP_PARAM(t, prefix, p, radius_m, "radius of the disc blocked where the controller stopped the plan at the robot");
-  HITMAP_PARAM(t, prefix, p, hold_frames, "frames a blocked disc lasts at most (it goes when the local map shows it free)");
+  HITMAP_PARAM(t, prefix, p, radius_m, "where the controller stopped the plan: the local map's cells this near that it "
+               "does not show cautious-free become obstacles");
+  HITMAP_PARAM(t, prefix, p, hold_frames, "frames such a spot lasts at most (it goes when the local map shows it free)");
   HITMAP_PARAM(t, prefix, p, robot_keep_m, "cells this near the robot are never blocked");
 }
 
 void BlockedSpots::update(std::uint32_t frame, const ControlFeedback& fb, const map::OccupancyGrid* local) {
-  std::size_t kept = 0;
-  for (const Spot& s : spots_)
-    if (frame < s.until_frame && !(local && discIsCautiousFree(*local, s.center_O))) spots_[kept++] = s;
-  spots_.resize(kept);
+  auto seenFree = [local](const Spot& s) {
+    if (local == nullptr) return false;
+    for (const Vec2& c : s.cells_O)
+      if (!local->isFree(c, map::FreeMask::Cautious)) return false;
+    return true;
+  };
+  spots_.erase(std::remove_if(spots_.begin(), spots_.end(),
+                              [&](const Spot& s) { return frame >= s.until_frame || seenFree(s); }),
+               spots_.end());
 
-  if (fb.status != ControlFeedback::Status::Reached || !fb.cut || last_plan_.size() < 2) return;
-  // The point radius_m on from the cut along the plan (from the plan's point nearest to the cut on).
+  if (fb.status != ControlFeedback::Status::Reached || !fb.cut || last_plan_.size() < 2 || local == nullptr) return;
+  // The point radius_m / 2 on from the cut along the plan (from the plan's point nearest to the cut on).
   const PathPoint at = nearestOnPath(last_plan_, fb.cut_at_O);
   Vec2 p = fb.cut_at_O;
-  double left = params_.radius_m;
+  double left = 0.5 * params_.radius_m;
   for (std::size_t i = at.segment; i + 1 < last_plan_.size() && left > 0.0; ++i) {
     const Vec2 d = last_plan_[i + 1] - p;
     const double l = d.norm();
@@ -94,38 +100,42 @@ void BlockedSpots::update(std::uint32_t frame, const ControlFeedback& fb, const 
       left = 0.0;
     }
   }
-  if ((p - fb.cut_at_O).norm() < 0.5 * params_.radius_m) return;  // the plan ends at the cut: nothing to go round
-  spots_.push_back({p, frame + static_cast<std::uint32_t>(params_.hold_frames)});
-}
+  if ((p - fb.cut_at_O).norm() < 0.25 * params_.radius_m) return;  // the plan ends at the cut: nothing to go round
 
-bool BlockedSpots::discIsCautiousFree(const map::OccupancyGrid& local, const Vec2& center_O) const {
-  const map::WindowGrid& g = local.grid;
-  const double r = params_.radius_m, step = g.resolution_m;
-  for (double dy = -r; dy <= r + 1e-9; dy += step)
-    for (double dx = -r; dx <= r + 1e-9; dx += step) {
-      if (dx * dx + dy * dy > r * r + 1e-9) continue;
-      if (!local.isFree(center_O + Vec2(dx, dy), map::FreeMask::Cautious)) return false;  // also outside the window
+  Spot spot;
+  spot.center_O = p;
+  spot.until_frame = frame + static_cast<std::uint32_t>(params_.hold_frames);
+  const map::WindowGrid& g = local->grid;
+  const double res = g.resolution_m, r2 = params_.radius_m * params_.radius_m;
+  const int cx = static_cast<int>(std::floor((p.x() - g.origin_O.x()) / res));
+  const int cy = static_cast<int>(std::floor((p.y() - g.origin_O.y()) / res));
+  const int reach = static_cast<int>(std::ceil(params_.radius_m / res)) + 1;
+  for (int iy = std::max(0, cy - reach); iy <= std::min(g.size - 1, cy + reach); ++iy)
+    for (int ix = std::max(0, cx - reach); ix <= std::min(g.size - 1, cx + reach); ++ix) {
+      const Vec2 c = g.cellCenter(ix, iy);
+      if ((c - p).squaredNorm() <= r2 && !local->free_cautious[g.index(ix, iy)]) spot.cells_O.push_back(c);
     }
-  return true;
+  if (spot.cells_O.empty()) return;
+  for (Spot& s : spots_)
+    if ((s.center_O - p).norm() < 0.5 * params_.radius_m) {  // the same place again
+      s = std::move(spot);
+      return;
+    }
+  spots_.push_back(std::move(spot));
 }
 
 void BlockedSpots::paint(map::OccupancyGrid& grid, const Vec2& robot_O) const {
   const map::WindowGrid& g = grid.grid;
-  if (g.size <= 0 || grid.free.size() != g.cellCount()) return;
-  const double res = g.resolution_m, r2 = params_.radius_m * params_.radius_m;
+  if (g.size <= 0 || grid.free.size() != g.cellCount() || grid.classes.size() != g.cellCount()) return;
   const double keep2 = params_.robot_keep_m * params_.robot_keep_m;
-  const int reach = static_cast<int>(std::ceil(params_.radius_m / res)) + 1;
-  for (const Spot& s : spots_) {
-    const int cx = static_cast<int>(std::floor((s.center_O.x() - g.origin_O.x()) / res));
-    const int cy = static_cast<int>(std::floor((s.center_O.y() - g.origin_O.y()) / res));
-    for (int iy = std::max(0, cy - reach); iy <= std::min(g.size - 1, cy + reach); ++iy)
-      for (int ix = std::max(0, cx - reach); ix <= std::min(g.size - 1, cx + reach); ++ix) {
-        const Vec2 c = g.cellCenter(ix, iy);
-        if ((c - s.center_O).squaredNorm() > r2 || (c - robot_O).squaredNorm() <= keep2) continue;
-        const std::size_t i = g.index(ix, iy);
-        grid.free[i] = grid.free_optimistic[i] = grid.free_cautious[i] = 0;
-      }
-  }
+  for (const Spot& s : spots_)
+    for (const Vec2& c : s.cells_O) {
+      int ix = 0, iy = 0;
+      if ((c - robot_O).squaredNorm() <= keep2 || !g.cellOf(c, ix, iy)) continue;
+      const std::size_t i = g.index(ix, iy);
+      grid.free[i] = grid.free_optimistic[i] = grid.free_cautious[i] = 0;
+      grid.classes[i] = map::CellClass::NonTraversable;
+    }
 }
 
 }  // namespace hitmap::planners

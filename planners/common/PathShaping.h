@@ -42,11 +42,12 @@ class CornerRecovery {
 };
 
 // Where the shared controller stopped a plan at the robot: Reached with the plan cut at space the local map does not
-// show free (the controller drives only as far as the map shows room). Cells the camera cannot see stay that way
-// while the robot stands - those within its minimum range, those a wall or a drop hides - so a planner that is
-// optimistic about them plans the same path again and the robot stands for ever (move_base would clear or rotate
-// and then abort). The baselines block a disc there and plan around it: the disc of radius_m lies on the last plan
-// just past the cut (its near edge at the cut point). It is released when the local map shows the whole disc
+// show cautious-free (the controller drives only as far as the map shows room). Cells the camera cannot see stay
+// that way while the robot stands - those within its minimum range, those a wall or a drop hides - and the
+// baselines' global maps may call them free, so they plan the same path again and the robot stands for ever
+// (move_base would rotate, clear its costmaps and abort). So at such a stop the cells that the local map does not
+// show cautious-free within radius_m of the point radius_m / 2 past the cut (along the last plan) are taken over
+// as obstacles into the planner's grid: a spot. It is released when the local map shows all of its cells
 // cautious-free (the robot saw the place from elsewhere), else after hold_frames frames. Beside a drop the spots
 // pile up along the edge until the plan goes round (to a ramp).
 //
@@ -55,24 +56,25 @@ class CornerRecovery {
 class BlockedSpots {
  public:
   struct Params {
-    double radius_m = 0.3;
+    double radius_m = 0.4;
     int hold_frames = 300;
-    double robot_keep_m = 0.15;  // cells this near the robot stay as they are (its start cell)
+    double robot_keep_m = 0.15;  // cells this near the robot are never painted (its start cell)
   };
   struct Spot {
     Vec2 center_O = Vec2::Zero();
     std::uint32_t until_frame = 0;  // active while frame < until_frame
+    std::vector<Vec2> cells_O;      // centres of the local map's cells that were not cautious-free
   };
 
   BlockedSpots() = default;
-  // Throws hitmap::Error for a radius that is not finite and > 0 or hold_frames < 1.
+  // Throws hitmap::Error for a radius that is not finite and > 0, hold_frames < 1 or a negative robot_keep_m.
   explicit BlockedSpots(const Params& params);
 
-  // Drops the spots that expired or that `local` (the shared local map; nullptr: none) shows cautious-free, then adds
-  // one when `feedback` says Reached at a cut.
+  // Drops the spots that expired or whose cells `local` (the shared local map; nullptr: none) now shows
+  // cautious-free, then adds one when `feedback` says Reached at a cut (a spot at the same place is replaced).
   void update(std::uint32_t frame, const ControlFeedback& feedback, const map::OccupancyGrid* local);
-  // Cells within a spot (centre distance <= radius_m), except those within robot_keep_m of robot_O, stop being
-  // free in every mask; their class stays.
+  // The cells holding a spot's points, except those within robot_keep_m of robot_O, become NonTraversable in
+  // `grid` (a planner's copy), free in no mask: no start cell is chosen across a spot either.
   void paint(map::OccupancyGrid& grid, const Vec2& robot_O) const;
   void remember(const std::vector<Vec2>& plan_O) { last_plan_ = plan_O; }
   bool active() const { return !spots_.empty(); }
@@ -83,9 +85,6 @@ class BlockedSpots {
   }
 
  private:
-  // Every point of the disc at the grid's spacing is cautious-free in `local` (false where it leaves the window).
-  bool discIsCautiousFree(const map::OccupancyGrid& local, const Vec2& center_O) const;
-
   Params params_;
   std::vector<Spot> spots_;
   std::vector<Vec2> last_plan_;

@@ -83,6 +83,7 @@ class FrontierPlanner : public ExplorationPlanner {
   const map::OccupancyGrid* globalMap() const override { return costmap_ ? &costmap_->occupancy() : nullptr; }
 
   const std::vector<Vec2>& blacklist() const { return blacklist_; }
+  const BlockedSpots& blockedSpots() const { return spots_; }
 
   // The decision rule: the least-cost frontier cluster of `frontiers` on `map`, given the path distances `dist_m`
   // (window order, infinity where unreachable; GridSearch::distanceField) and the blacklisted points.

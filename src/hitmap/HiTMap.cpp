@@ -22,7 +22,8 @@ const HiTMapFrame& HiTMap::update(const pcl::PointCloud<pcl::PointXYZ>& cloud_S,
   frame_.local = mapper_.update(cloud_S, T_O_S, T_O_B, base_z_O);
 
   Timer stage;
-  map::makeOccupancyGrid(mapper_.traversability().classes(), mapper_.inflation(), occupancy_, &mapper_.lookedOver());
+  map::makeOccupancyGrid(mapper_.traversability().classes(), mapper_.inflation(), occupancy_, &mapper_.lookedOver(),
+                         mapper_.params().hide_unknown_beside_obstacles);
   frame_.occupancy_ms = stage.elapsedMs();
 
   // The lattice as the roadmap will check it (it throws, naming the interval, when it is no whole number).

@@ -44,6 +44,9 @@ class LocalMapper {
     // Remember which cells were ever known (map::SeenMask) so that cells the rolling window forgot make no
     // frontier. false: every Unknown cell in the window does (the window alone, as GEM's local map).
     bool remember_seen = true;
+    // Unknown cells next to an obstacle cell count as hidden for the cautious mask the controller drives on
+    // (map::makeOccupancyGrid): a wall seen up to the edge of the camera's field of view goes on beyond it.
+    bool hide_unknown_beside_obstacles = true;
   };
 
   explicit LocalMapper(const Params& params);

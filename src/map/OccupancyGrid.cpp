@@ -175,7 +175,7 @@ void checkOccupancyGrid(const OccupancyGrid& map, const std::string& who) {
 }
 
 void makeOccupancyGrid(const std::vector<CellClass>& classes, const Inflation& inflation, OccupancyGrid& out,
-                       const std::vector<std::uint8_t>* looked_over) {
+                       const std::vector<std::uint8_t>* looked_over, bool hide_unknown_beside_obstacles) {
   const WindowGrid& grid = inflation.grid();
   const std::size_t n = grid.cellCount();
   const std::string window = " (" + std::to_string(grid.size) + " x " + std::to_string(grid.size) + ")";
@@ -211,11 +211,25 @@ void makeOccupancyGrid(const std::vector<CellClass>& classes, const Inflation& i
   if (looked_over != nullptr && looked_over->size() != n)
     throw Error("makeOccupancyGrid: looked_over has " + cellsText(looked_over->size()) + ", the window " + cellsText(n) +
                 window);
+  const int s = grid.size;
+  auto besideObstacle = [&](std::size_t i) {
+    const int ix = static_cast<int>(i % s), iy = static_cast<int>(i / s);
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int jx = ix + dx, jy = iy + dy;
+        if ((dx != 0 || dy != 0) && jx >= 0 && jy >= 0 && jx < s && jy < s &&
+            classes[grid.index(jx, jy)] == CellClass::NonTraversable)
+          return true;
+      }
+    return false;
+  };
   std::vector<CellClass> unknown_only(n);
-  for (std::size_t i = 0; i < n; ++i)
-    unknown_only[i] = classes[i] == CellClass::Unknown && (looked_over == nullptr || (*looked_over)[i] != 0)
-                          ? CellClass::NonTraversable
-                          : CellClass::Traversable;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool hidden = classes[i] == CellClass::Unknown &&
+                        (looked_over == nullptr || (*looked_over)[i] != 0 ||
+                         (hide_unknown_beside_obstacles && besideObstacle(i)));
+    unknown_only[i] = hidden ? CellClass::NonTraversable : CellClass::Traversable;
+  }
   Inflation::Params cautious = inflation.params();
   cautious.unknown_is_obstacle = false;
   cautious.robot_radius_m += grid.resolution_m;

@@ -25,7 +25,8 @@ namespace hitmap::map {
 // every Unknown cell when no looked-over layer is given. This is the mask to drive on: the cells beyond a drop's
 // edge stay unknown (the edge hides them), and the known cell at the edge may hold the drop (seen from above, a
 // cliff's top is a plateau); Unknown cells that no ray passed over (the camera's blind zone, beside the field of
-// view) are merely unobserved.
+// view) are merely unobserved - unless they lie next to a NonTraversable cell (makeOccupancyGrid's
+// hide_unknown_beside_obstacles): a wall seen up to the edge of the field of view goes on where it was not seen.
 enum class FreeMask : std::uint8_t { Strict, Optimistic, Cautious };
 const char* freeMaskName(FreeMask m);  // "strict", "optimistic", "cautious"
 
@@ -56,9 +57,11 @@ void checkOccupancyGrid(const OccupancyGrid& map, const std::string& who);
 // allocates when out is new or the window size changed, and on every call for free_cautious's distance transform
 // of the Unknown cells, and for free_optimistic's when the Inflation inflates Unknown cells).
 // Throws hitmap::Error when the sizes disagree or a cell the Inflation calls free is not Traversable in classes.
-// looked_over (window order, optional): the sensor's looked-over flags for free_cautious (see there).
+// looked_over (window order, optional): the sensor's looked-over flags for free_cautious (see there);
+// hide_unknown_beside_obstacles: Unknown cells 8-adjacent to a NonTraversable cell count as hidden too.
 void makeOccupancyGrid(const std::vector<CellClass>& classes, const Inflation& inflation, OccupancyGrid& out,
-                       const std::vector<std::uint8_t>* looked_over = nullptr);
+                       const std::vector<std::uint8_t>* looked_over = nullptr,
+                       bool hide_unknown_beside_obstacles = false);
 
 // True when every cell that the segment a_O-b_O passes through (its supercover: each cell whose closed
 // square the segment touches, so a segment through a cell corner checks all four cells) is free in the

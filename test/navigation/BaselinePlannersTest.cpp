@@ -220,34 +220,38 @@ TEST(GemCostmapPlanner, PlansToTheNearestFreeCellOfAGoalInsideAMargin) {
   EXPECT_EQ(plan.mode, "none");
 }
 
-// Where the controller stopped a plan at the robot (Reached at a cut), a disc just past the cut stops being free,
-// until the local map shows it cautious-free or hold_frames pass; cells by the robot are never blocked.
+// Where the controller stopped a plan at the robot (Reached at a cut), the local map's cells near the cut that it
+// does not show cautious-free become obstacles in the planner's grid, until the local map shows them cautious-free
+// or hold_frames pass; cells by the robot are never painted.
 TEST(BaselinePlanners, BlockedSpotsBlockWhereTheControllerStoppedThePlan) {
   using hitmap::planners::BlockedSpots;
   using hitmap::planners::ControlFeedback;
   BlockedSpots::Params bp;
-  bp.radius_m = 0.3;
+  bp.radius_m = 0.4;
   bp.hold_frames = 5;
   BlockedSpots spots(bp);
+  // 40 x 40 cells of 0.1 m. The planner's grid: all known free. The local map: known for x < 1.5 m only (every
+  // Unknown cell hidden, so not cautious-free within 0.3 m of x = 1.5 either).
   const auto known = hitmap::test::makeMap(40, 0.1, {0, 0}, [](int, int) { return CellClass::Traversable; });
-  const auto unknown = hitmap::test::makeMap(40, 0.1, {0, 0}, [](int ix, int) {
+  const auto local = hitmap::test::makeMap(40, 0.1, {0, 0}, [](int ix, int) {
     return ix < 15 ? CellClass::Traversable : CellClass::Unknown;
   });
-  const Vec2 robot(1.35, 2.0);
+  const Vec2 robot(1.05, 2.0);
   spots.remember({robot, Vec2(1.5, 2.0), Vec2(3.5, 2.0)});
 
   ControlFeedback following;
   following.status = ControlFeedback::Status::Following;
-  spots.update(1, following, &unknown);
+  spots.update(1, following, &local);
   EXPECT_FALSE(spots.active());
 
   ControlFeedback stopped;
   stopped.status = ControlFeedback::Status::Reached;
   stopped.cut = true;
-  stopped.cut_at_O = Vec2(1.4, 2.0);
-  spots.update(2, stopped, &unknown);
+  stopped.cut_at_O = Vec2(1.1, 2.0);
+  spots.update(2, stopped, &local);
   ASSERT_EQ(spots.spots().size(), 1u);
-  EXPECT_NEAR((spots.spots()[0].center_O - Vec2(1.7, 2.0)).norm(), 0.0, 1e-9);  // radius_m on along the plan
+  const Vec2 center(1.3, 2.0);  // radius_m / 2 on along the plan
+  EXPECT_NEAR((spots.spots()[0].center_O - center).norm(), 0.0, 1e-9);
 
   hitmap::map::OccupancyGrid painted = known;
   spots.paint(painted, robot);
@@ -257,32 +261,31 @@ TEST(BaselinePlanners, BlockedSpotsBlockWhereTheControllerStoppedThePlan) {
     for (int ix = 0; ix < g.size; ++ix) {
       const std::size_t i = g.index(ix, iy);
       const Vec2 c = g.cellCenter(ix, iy);
-      const bool in_disc = (c - Vec2(1.7, 2.0)).norm() <= 0.3 && (c - robot).norm() > bp.robot_keep_m;
+      const bool taken = (c - center).norm() <= 0.4 && !local.free_cautious[i] && (c - robot).norm() > bp.robot_keep_m;
       SCOPED_TRACE(::testing::Message() << "cell " << ix << "," << iy);
-      EXPECT_EQ(painted.free_optimistic[i] == 0, in_disc || known.free_optimistic[i] == 0);
-      EXPECT_EQ(painted.free[i] == 0, in_disc || known.free[i] == 0);
-      EXPECT_EQ(painted.classes[i], known.classes[i]);
-      blocked += in_disc;
+      EXPECT_EQ(painted.free_optimistic[i] == 0, taken);
+      EXPECT_EQ(painted.free[i] == 0, taken);
+      EXPECT_EQ(painted.classes[i], taken ? CellClass::NonTraversable : CellClass::Traversable);
+      blocked += taken;
     }
   EXPECT_GT(blocked, 20);
-  EXPECT_TRUE(painted.isFree(robot, hitmap::map::FreeMask::Optimistic));
+  EXPECT_TRUE(painted.isFree(Vec2(1.0, 2.0), hitmap::map::FreeMask::Strict));  // cautious-free cells stay
 
-  // Still unknown: kept until hold_frames pass (frame 2 + 5).
-  spots.update(6, following, &unknown);
+  // Still not seen: kept until hold_frames pass (frame 2 + 5).
+  spots.update(6, following, &local);
   EXPECT_TRUE(spots.active());
-  spots.update(7, following, &unknown);
+  spots.update(7, following, &local);
   EXPECT_FALSE(spots.active());
 
   // Seen free: released at once.
-  spots.remember({robot, Vec2(1.5, 2.0), Vec2(3.5, 2.0)});
-  spots.update(8, stopped, &unknown);
+  spots.update(8, stopped, &local);
   ASSERT_TRUE(spots.active());
   spots.update(9, following, &known);
   EXPECT_FALSE(spots.active());
 
   // A plan that ends at the cut has nothing to go round.
-  spots.remember({robot, Vec2(1.4, 2.0)});
-  spots.update(10, stopped, &unknown);
+  spots.remember({robot, Vec2(1.1, 2.0)});
+  spots.update(10, stopped, &local);
   EXPECT_FALSE(spots.active());
 
   EXPECT_THROW(BlockedSpots({0.0, 5, 0.15}), hitmap::Error);

@@ -93,3 +93,31 @@ TEST(GridSearch, DistancesMatchTheOctileMetricOnOpenFloorAndStartNearTheWall) {
   EXPECT_GT(east, 0.1 * 8 + 2.0);
   EXPECT_TRUE(std::isinf(d[g.index(30, 20)]));  // the wall itself
 }
+
+// A robot inside an inflated margin starts from the nearest free cell whose straight line from it passes no
+// obstacle cell (a goal inside a margin likewise, cellOrNearestFree): not from one behind a thin wall.
+TEST(GridSearch, NearestFreeCellIsNotBehindAWall) {
+  // 30 x 30 cells of 0.1 m: a wall one cell thick along x = 1.05 m (column 10); robot radius 0.2 m.
+  const auto map = hitmap::test::makeMap(30, 0.1, {0, 0}, [](int ix, int) {
+    return ix == 10 ? CellClass::NonTraversable : CellClass::Traversable;
+  });
+  // At x = 1.25 m (0.2 m right of the wall's centre line) the robot stands in the margin. The free cells nearest
+  // to it are column 13 (x = 1.35 m, 0.1 m away) on its own side and column 7 (x = 0.75 m) behind the wall.
+  const Vec2 robot(1.25, 1.55);
+  ASSERT_FALSE(map.isFree(robot, FreeMask::Strict));
+  const std::int64_t c = GridSearch::nearestFreeCell(map, FreeMask::Strict, robot, 1.0);
+  ASSERT_GE(c, 0);
+  EXPECT_EQ(c % map.grid.size, 13);
+  // From x = 0.95 m (left of the wall, in the margin): column 7 on the same side, never 13.
+  const std::int64_t l = GridSearch::nearestFreeCell(map, FreeMask::Strict, Vec2(0.95, 1.55), 1.0);
+  ASSERT_GE(l, 0);
+  EXPECT_EQ(l % map.grid.size, 7);
+  // Only cells behind the wall within the radius: none.
+  const auto walled = hitmap::test::makeMap(30, 0.1, {0, 0}, [](int ix, int) {
+    return ix == 10 ? CellClass::NonTraversable : ix > 10 && ix < 18 ? CellClass::Unknown : CellClass::Traversable;
+  });
+  EXPECT_LT(GridSearch::nearestFreeCell(walled, FreeMask::Strict, Vec2(1.15, 1.55), 0.5), 0);
+  // cellOrNearestFree: a free cell itself.
+  EXPECT_EQ(GridSearch::cellOrNearestFree(map, FreeMask::Strict, Vec2(2.05, 1.55), 0.5),
+            static_cast<std::int64_t>(map.grid.index(20, 15)));
+}
