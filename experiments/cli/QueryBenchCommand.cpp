@@ -50,23 +50,30 @@ namespace ot = ompl::tools;
 const char* kQueryBenchUsage =
     "usage: hitmap query-bench --world WORLD [--config FILE.yaml]... [--set key=value]...\n"
     "                          --planners hitmap,PRM,RRT,... [--checker grid|fcl] [--time S] [--runs N]\n"
-    "                          [--queries N] [--seed N] [--frames N] --out DIR\n"
+    "                          [--queries N] [--seed N] [--frames N] [--keep-edge-checks] [--progress-period S]\n"
+    "                          --out DIR\n"
     "Explores the world first (one hitmap episode from its default start to its default goal, at most --frames\n"
     "frames, default 1500), then benchmarks point-to-point queries in the explored map: --queries (default 5)\n"
     "seeded start/goal pairs among known free cells that HiTMap's roadmap connects, each run --runs times\n"
     "(default 10) per planner for at most --time seconds (default 1) through ompl::tools::Benchmark, on one\n"
     "SpaceInformation (known free space only; --checker grid (default) or fcl).\n"
     "  --planners  'hitmap' (HiTMapBacktrace on the final roadmap) and OMPL planner names (ompl: prefix optional)\n"
+    "  --keep-edge-checks  HiTMapBacktrace keeps the roadmap edge checks it made on this SpaceInformation across\n"
+    "              runs (a multi-query roadmap; Benchmark's clear() before each run forgets them by default)\n"
+    "  --progress-period  Benchmark's progress sampling, seconds (default 0.01): the resolution of first-solution\n"
+    "              times read from progress (PRM)\n"
     "Writes DIR/query_<k>.log (OMPL benchmark logs: ompl_benchmark_statistics DIR/*.log -d DIR/q.db) and\n"
     "DIR/query_bench.json, and prints that JSON as the last stdout line: per planner the median time to the\n"
     "first solution, the exact success rate, median path lengths, and HiTMapBacktrace's ratios against\n"
-    "PRM/RRT (time) and RRTstar (length).\n";
+    "PRM/RRT (time) and RRTstar (length); for HiTMapBacktrace also the median time inside its solve() (Benchmark's\n"
+    "time also holds its termination-condition thread, which every planner pays).\n";
 
 // Extra parameters of the queries (key group `query.`).
 struct QueryParams {
   double min_distance_m = 2.0;       // start and goal at least this far apart
   int connection_k = 5;              // HiTMapBacktrace
   double connection_radius_m = 1.0;  // HiTMapBacktrace
+  int landmarks = 8;                 // HiTMapBacktrace: ALT landmarks (0: Euclidean heuristic only)
   int attempts_per_query = 200;      // pairs drawn per query wanted before giving up
 };
 
@@ -112,12 +119,13 @@ bool isTrue(const ot::Benchmark::RunProperties& run, const std::string& key) {
   return it != run.end() && (it->second == "1" || it->second == "true");
 }
 
-constexpr double kProgressPeriodS = 0.01;  // Benchmark's progress sampling
+constexpr double kProgressPeriodS = 0.01;  // Benchmark's progress sampling (default)
 
 // One planner's numbers on one query.
 struct QueryStats {
   int runs = 0, exact = 0, approximate = 0;
   std::vector<double> time_s, first_s, length_m, simplified_m;
+  std::vector<double> solve_s, overhead_s;  // planners that report "solve time REAL" (HiTMapBacktrace)
 };
 
 QueryStats statsOf(const ot::Benchmark::PlannerExperiment& p) {
@@ -159,6 +167,11 @@ QueryStats statsOf(const ot::Benchmark::PlannerExperiment& p) {
     s.length_m.push_back(toDouble(run, "solution length REAL"));
     const double simplified = toDouble(run, "simplified solution length REAL");
     if (std::isfinite(simplified)) s.simplified_m.push_back(simplified);
+    const double inside = toDouble(run, "solve time REAL");
+    if (std::isfinite(inside)) {
+      s.solve_s.push_back(inside);
+      s.overhead_s.push_back(t - inside);
+    }
   }
   return s;
 }
@@ -219,7 +232,7 @@ map::OccupancyGrid cropToKnown(const map::OccupancyGrid& in, int margin_cells) {
 }  // namespace
 
 int queryBenchCommand(const std::vector<std::string>& argv) {
-  const Args args(argv, {"--help"});
+  const Args args(argv, {"--help", "--keep-edge-checks"});
   // The simulation configuration (Table I) as episode tests use it (test/support/NavigationConfig.h).
   navigation::NavigationAgent::Params agent;
   agent.map.mapper.elevation.size_m = 5.0;
@@ -239,6 +252,7 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
   HITMAP_PARAM(table, "query", query, min_distance_m, "start and goal at least this far apart");
   HITMAP_PARAM(table, "query", query, connection_k, "HiTMapBacktrace: nodes a start or goal joins (at most)");
   HITMAP_PARAM(table, "query", query, connection_radius_m, "HiTMapBacktrace: how far a start or goal joins nodes");
+  HITMAP_PARAM(table, "query", query, landmarks, "HiTMapBacktrace: ALT landmarks of its A* (0: Euclidean only)");
   HITMAP_PARAM(table, "query", query, attempts_per_query, "pairs drawn per query wanted before giving up");
   if (args.has("--help")) {
     std::cout << kQueryBenchUsage
@@ -247,7 +261,7 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
     return 0;
   }
   args.requireKnown({"--world", "--config", "--set", "--planners", "--checker", "--time", "--runs", "--queries",
-                     "--seed", "--frames", "--out"});
+                     "--seed", "--frames", "--keep-edge-checks", "--progress-period", "--out"});
   if (!args.positionals().empty())
     throw UsageError("unexpected argument '" + args.positionals()[0] + "' (hitmap query-bench --help)");
   const std::string uri = args.require("--world");
@@ -257,6 +271,8 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
   const long wanted = args.getInteger("--queries", 5, 1);
   const long frames = args.getInteger("--frames", 1500, 1);
   const auto seed = static_cast<std::uint64_t>(args.getInteger("--seed", 1, 0));
+  const bool keep_edge_checks = args.has("--keep-edge-checks");
+  const double progress_period_s = args.getPositive("--progress-period", kProgressPeriodS);
 
   // Planner names: hitmap and OMPL's, checked before anything runs.
   std::vector<std::string> names;  // as benchmarked: HiTMapBacktrace or the OMPL class name
@@ -282,6 +298,7 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
   const auto checker = state_spaces::checkerFromName(args.get("--checker", "grid"));
   if (!(query.min_distance_m >= 0.0)) throw Error("query.min_distance_m must be >= 0");
   if (query.attempts_per_query < 1) throw Error("query.attempts_per_query must be >= 1");
+  if (query.landmarks < 0) throw Error("query.landmarks must be >= 0");
 
   // Every OMPL RNG created from here on takes its seed from this one, in creation order (single thread).
   ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(Rng::derive(seed, 0) & 0x7fffffffu));
@@ -311,10 +328,12 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
   const topology::LocalArea& area = nav.map().localArea();
   const planners::RoadmapGraph graph = planners::RoadmapGraph::fromLocalArea(area);
   const std::size_t submaps_total = nav.map().topology().submapCount();
-  auto makeBacktrace = [&]() {
+  auto makeBacktrace = [&](bool keep) {
     auto p = std::make_shared<planners::HiTMapBacktrace>(si, graph);
     p->setConnectionK(query.connection_k);
     p->setConnectionRadius(query.connection_radius_m);
+    p->setKeepEdgeChecks(keep);
+    if (query.landmarks != p->getLandmarks()) p->setLandmarks(query.landmarks);
     return p;
   };
 
@@ -327,7 +346,7 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
   };
   std::vector<Query> queries;
   Rng rng(Rng::derive(seed, 11));
-  auto probe = makeBacktrace();
+  auto probe = makeBacktrace(false);  // each probe pays its checks: the benchmark's planner starts afresh
   const auto cellCentre = [&](std::uint32_t c) {
     return grid->grid.cellCenter(static_cast<int>(c % grid->grid.size), static_cast<int>(c / grid->grid.size));
   };
@@ -375,7 +394,7 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
     b.addExperimentParameter("seed", "INTEGER", std::to_string(seed));
     b.addExperimentParameter("checker", "TEXT", state_spaces::checkerName(checker));
     b.addExperimentParameter("roadmap_nodes", "INTEGER", std::to_string(graph.nodes.size()));
-    for (const auto& n : names) b.addPlanner(n == "HiTMapBacktrace" ? makeBacktrace() : planners::makeOmplPlanner(n, si));
+    for (const auto& n : names) b.addPlanner(n == "HiTMapBacktrace" ? makeBacktrace(keep_edge_checks) : planners::makeOmplPlanner(n, si));
     // The time of the first solution a planner reports through the ProblemDefinition (a run column).
     struct FirstSolution {
       ompl::time::point start;
@@ -393,7 +412,7 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
     b.setPostRunEvent([first](const ob::PlannerPtr&, ot::Benchmark::RunProperties& run) {
       run["first solution time REAL"] = std::isnan(first->first_s) ? "" : std::to_string(first->first_s);
     });
-    ot::Benchmark::Request req(time_s, 4096.0, static_cast<unsigned>(runs), kProgressPeriodS, /*displayProgress=*/false,
+    ot::Benchmark::Request req(time_s, 4096.0, static_cast<unsigned>(runs), progress_period_s, /*displayProgress=*/false,
                                /*saveConsoleOutput=*/false, /*simplify=*/true);
     b.benchmark(req);
     const auto path = (std::filesystem::path(out) / ("query_" + std::to_string(k) + ".log")).string();
@@ -419,6 +438,8 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
       all.first_s.insert(all.first_s.end(), s.first_s.begin(), s.first_s.end());
       all.length_m.insert(all.length_m.end(), s.length_m.begin(), s.length_m.end());
       all.simplified_m.insert(all.simplified_m.end(), s.simplified_m.begin(), s.simplified_m.end());
+      all.solve_s.insert(all.solve_s.end(), s.solve_s.begin(), s.solve_s.end());
+      all.overhead_s.insert(all.overhead_s.end(), s.overhead_s.begin(), s.overhead_s.end());
     }
     results[n] = {{"runs", all.runs},
                   {"exact", all.exact},
@@ -428,6 +449,10 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
                   {"time_s_median", number(median(all.time_s))},
                   {"length_m_median", number(median(all.length_m))},
                   {"simplified_length_m_median", number(median(all.simplified_m))}};
+    if (!all.solve_s.empty()) {
+      results[n]["solve_s_median"] = number(median(all.solve_s));
+      results[n]["benchmark_overhead_s_median"] = number(median(all.overhead_s));
+    }
   }
   enum class Metric { FirstSolution, Length, SimplifiedLength };
   auto ratio = [&](const std::string& other, Metric m) -> nlohmann::json {
@@ -451,6 +476,8 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
       {"checker", state_spaces::checkerName(checker)},
       {"time_s", time_s},
       {"runs", runs},
+      {"keep_edge_checks", keep_edge_checks},
+      {"progress_period_s", progress_period_s},
       {"queries_wanted", wanted},
       {"queries", query_list},
       {"pairs_drawn", attempts},
@@ -484,7 +511,8 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
         {"hitmap_vs_RRTstar_simplified_length", ratio("RRTstar", Metric::SimplifiedLength)}}},
       {"note",
        "times: first solution (reported through the ProblemDefinition's callback, else the first progress sample "
-       "with a finite best cost (0.01 s steps; PRM), else the run's time); "
+       "with a finite best cost (progress_period_s steps; PRM), else the run's time); "
+       "solve_s: time inside HiTMapBacktrace's solve(), benchmark_overhead_s: the rest of the run's time; "
        "success: exact solutions; ratios: median over queries of the per-query median ratio"},
   };
   io::writeFileAtomically((std::filesystem::path(out) / "query_bench.json").string(), j.dump(2) + "\n");

@@ -3,12 +3,13 @@
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/geometric/PathGeometric.h>
+#include <ompl/util/Time.h>
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
-#include <queue>
 #include <string>
 #include <utility>
 
@@ -19,6 +20,27 @@ namespace hitmap::planners {
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
+
+namespace {
+
+constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kDefaultLandmarks = 8;
+constexpr double kMaxIndexCellsPerSide = 1024.0;  // a wider graph gets coarser cells, not a huge index
+
+using HeapItem = std::pair<double, std::uint32_t>;
+void heapPush(std::vector<HeapItem>& heap, double key, std::uint32_t v) {
+  heap.emplace_back(key, v);
+  std::push_heap(heap.begin(), heap.end(), std::greater<HeapItem>());
+}
+HeapItem heapPop(std::vector<HeapItem>& heap) {
+  std::pop_heap(heap.begin(), heap.end(), std::greater<HeapItem>());
+  const HeapItem top = heap.back();
+  heap.pop_back();
+  return top;
+}
+
+}  // namespace
 
 RoadmapGraph RoadmapGraph::fromLocalArea(const topology::LocalArea& area) {
   RoadmapGraph g;
@@ -48,19 +70,23 @@ HiTMapBacktrace::HiTMapBacktrace(const ob::SpaceInformationPtr& si, RoadmapGraph
                        &HiTMapBacktrace::getConnectionRadius, "0.1:0.1:10.0");
   declareParam<bool>("validate_edges", this, &HiTMapBacktrace::setValidateEdges, &HiTMapBacktrace::getValidateEdges,
                      "0,1");
+  declareParam<bool>("keep_edge_checks", this, &HiTMapBacktrace::setKeepEdgeChecks, &HiTMapBacktrace::getKeepEdgeChecks,
+                     "0,1");
+  declareParam<int>("landmarks", this, &HiTMapBacktrace::setLandmarks, &HiTMapBacktrace::getLandmarks, "0:64");
 
-  // Adjacency (CSR) and one state per node, owned for the planner's life.
+  // Adjacency (CSR, both directions of every edge) and one state per node, owned for the planner's life.
   offsets_.assign(n + 1, 0);
   for (const auto& e : graph_.edges) {
     ++offsets_[e.a + 1];
     ++offsets_[e.b + 1];
   }
   for (std::uint32_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
-  incident_.resize(offsets_[n]);
+  arcs_.resize(offsets_[n]);
   std::vector<std::uint32_t> fill(offsets_.begin(), offsets_.end() - 1);
   for (std::uint32_t k = 0; k < graph_.edges.size(); ++k) {
-    incident_[fill[graph_.edges[k].a]++] = k;
-    incident_[fill[graph_.edges[k].b]++] = k;
+    const auto& e = graph_.edges[k];
+    arcs_[fill[e.a]++] = {e.b, k, e.length_m};
+    arcs_[fill[e.b]++] = {e.a, k, e.length_m};
   }
   states_.reserve(n);
   for (const Vec2& p : graph_.nodes) {
@@ -69,6 +95,14 @@ HiTMapBacktrace::HiTMapBacktrace(const ob::SpaceInformationPtr& si, RoadmapGraph
     states_.push_back(s);
   }
   edge_state_.assign(graph_.edges.size(), 0);
+  g_.assign(n + 1, kInf);
+  h_.assign(n + 1, 0.0);
+  parent_.assign(n + 1, kNone);
+  parent_edge_.assign(n + 1, kNone);
+  stamp_.assign(n + 1, 0);
+  closed_.assign(n + 1, 0);
+  buildIndex(connection_radius_m_);
+  setLandmarks(kDefaultLandmarks);
 }
 
 HiTMapBacktrace::~HiTMapBacktrace() {
@@ -77,33 +111,175 @@ HiTMapBacktrace::~HiTMapBacktrace() {
 
 void HiTMapBacktrace::setup() {
   Planner::setup();
-  if (connection_k_ < 1) throw Error("HiTMapBacktrace: connection_k must be >= 1, got " + std::to_string(connection_k_));
+  if (connection_k_ < 1)
+    throw Error("HiTMapBacktrace: connection_k must be >= 1, got " + std::to_string(connection_k_));
   if (!(connection_radius_m_ > 0.0) || !std::isfinite(connection_radius_m_))
     throw Error("HiTMapBacktrace: connection_radius must be finite and > 0, got " + formatNumber(connection_radius_m_));
+  // Any cell size gives the same neighbours; the connection radius makes a query visit about 9 cells.
+  if (index_cell_m_ != connection_radius_m_) buildIndex(connection_radius_m_);
 }
 
 void HiTMapBacktrace::clear() {
   Planner::clear();
-  std::fill(edge_state_.begin(), edge_state_.end(), 0);
+  if (!keep_edge_checks_) std::fill(edge_state_.begin(), edge_state_.end(), 0);
   motions_checked_ = 0;
   edges_refused_ = 0;
+  nodes_expanded_ = 0;
 }
 
-std::vector<HiTMapBacktrace::Link> HiTMapBacktrace::connect(const ob::State* s) {
-  const Vec2 p = state_spaces::positionOf(s);
-  std::vector<std::pair<double, std::uint32_t>> near;
-  for (std::uint32_t i = 0; i < graph_.nodes.size(); ++i) {
-    const double d = (graph_.nodes[i] - p).norm();
-    if (d <= connection_radius_m_) near.emplace_back(d, i);
+void HiTMapBacktrace::buildIndex(double cell_m) {
+  const auto n = static_cast<std::uint32_t>(graph_.nodes.size());
+  cell_offsets_.clear();
+  cell_nodes_.clear();
+  index_nx_ = index_ny_ = 0;
+  index_cell_m_ = cell_m;
+  if (n == 0) return;
+  Vec2 lo = graph_.nodes[0], hi = graph_.nodes[0];
+  for (const Vec2& p : graph_.nodes) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
   }
-  std::sort(near.begin(), near.end());
-  std::vector<Link> links;
-  for (const auto& [d, i] : near) {
+  const double extent = std::max(hi.x() - lo.x(), hi.y() - lo.y());
+  const double cell = std::max(cell_m, extent / kMaxIndexCellsPerSide);
+  index_origin_ = lo;
+  index_nx_ = static_cast<int>((hi.x() - lo.x()) / cell) + 1;
+  index_ny_ = static_cast<int>((hi.y() - lo.y()) / cell) + 1;
+  auto cellOf = [&](const Vec2& p) {
+    const int ix = std::min(index_nx_ - 1, static_cast<int>((p.x() - lo.x()) / cell));
+    const int iy = std::min(index_ny_ - 1, static_cast<int>((p.y() - lo.y()) / cell));
+    return static_cast<std::size_t>(iy) * static_cast<std::size_t>(index_nx_) + static_cast<std::size_t>(ix);
+  };
+  const std::size_t cells = static_cast<std::size_t>(index_nx_) * static_cast<std::size_t>(index_ny_);
+  cell_offsets_.assign(cells + 1, 0);
+  for (const Vec2& p : graph_.nodes) ++cell_offsets_[cellOf(p) + 1];
+  for (std::size_t c = 0; c < cells; ++c) cell_offsets_[c + 1] += cell_offsets_[c];
+  cell_nodes_.resize(n);
+  std::vector<std::uint32_t> fill(cell_offsets_.begin(), cell_offsets_.end() - 1);
+  for (std::uint32_t i = 0; i < n; ++i) cell_nodes_[fill[cellOf(graph_.nodes[i])]++] = i;
+  index_cell_used_m_ = cell;
+}
+
+void HiTMapBacktrace::visitNear(const Vec2& p, double radius_m,
+                                std::vector<std::pair<double, std::uint32_t>>& out) const {
+  out.clear();
+  if (index_nx_ == 0 || !(radius_m >= 0.0)) return;
+  const double cell = index_cell_used_m_;
+  // Cell ranges in double first: a far-away p must not overflow the int conversion.
+  auto range = [&](double lo_m, double hi_m, int count, int& first, int& last) {
+    const double a = std::floor((lo_m) / cell), b = std::floor((hi_m) / cell);
+    if (b < 0.0 || a > count - 1) return false;
+    first = static_cast<int>(std::max(0.0, a));
+    last = static_cast<int>(std::min(static_cast<double>(count - 1), b));
+    return true;
+  };
+  int x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  if (!range(p.x() - radius_m - index_origin_.x(), p.x() + radius_m - index_origin_.x(), index_nx_, x0, x1) ||
+      !range(p.y() - radius_m - index_origin_.y(), p.y() + radius_m - index_origin_.y(), index_ny_, y0, y1))
+    return;
+  for (int iy = y0; iy <= y1; ++iy)
+    for (int ix = x0; ix <= x1; ++ix) {
+      const std::size_t c =
+          static_cast<std::size_t>(iy) * static_cast<std::size_t>(index_nx_) + static_cast<std::size_t>(ix);
+      for (std::uint32_t k = cell_offsets_[c]; k < cell_offsets_[c + 1]; ++k) {
+        const std::uint32_t i = cell_nodes_[k];
+        const double d = (graph_.nodes[i] - p).norm();
+        if (d <= radius_m) out.emplace_back(d, i);
+      }
+    }
+  std::sort(out.begin(), out.end());
+}
+
+std::vector<std::pair<double, std::uint32_t>> HiTMapBacktrace::nodesWithin(const Vec2& p, double radius_m) const {
+  std::vector<std::pair<double, std::uint32_t>> out;
+  visitNear(p, radius_m, out);
+  return out;
+}
+
+void HiTMapBacktrace::setLandmarks(int count) {
+  if (count < 0) throw Error("HiTMapBacktrace: landmarks must be >= 0, got " + std::to_string(count));
+  const auto n = static_cast<std::uint32_t>(graph_.nodes.size());
+  const auto wanted = std::min<std::uint32_t>(static_cast<std::uint32_t>(count), n);
+  landmarks_.clear();
+  landmark_dist_.clear();
+  if (wanted == 0) return;
+  // Dijkstra over the whole graph (every edge, as made: refusals only lengthen paths later).
+  std::vector<HeapItem> heap;
+  auto distancesFrom = [&](std::uint32_t source, double* d) {
+    std::fill(d, d + n, kInf);
+    d[source] = 0.0;
+    heap.clear();
+    heapPush(heap, 0.0, source);
+    while (!heap.empty()) {
+      const auto [dv, v] = heapPop(heap);
+      if (dv > d[v]) continue;
+      for (std::uint32_t k = offsets_[v]; k < offsets_[v + 1]; ++k) {
+        const Arc& a = arcs_[k];
+        if (dv + a.length_m < d[a.to]) {
+          d[a.to] = dv + a.length_m;
+          heapPush(heap, d[a.to], a.to);
+        }
+      }
+    }
+  };
+  // Farthest-point landmarks in the largest component (the others are told apart by infinite distances): the
+  // first farthest from a node of it, each next farthest from those chosen.
+  std::vector<std::uint32_t> component(n, kNone), stack;
+  std::uint32_t root = 0, root_size = 0;
+  for (std::uint32_t s = 0; s < n; ++s) {
+    if (component[s] != kNone) continue;
+    std::uint32_t size = 0;
+    component[s] = s;
+    stack.assign(1, s);
+    while (!stack.empty()) {
+      const std::uint32_t v = stack.back();
+      stack.pop_back();
+      ++size;
+      for (std::uint32_t k = offsets_[v]; k < offsets_[v + 1]; ++k)
+        if (component[arcs_[k].to] == kNone) {
+          component[arcs_[k].to] = s;
+          stack.push_back(arcs_[k].to);
+        }
+    }
+    if (size > root_size) {
+      root = s;
+      root_size = size;
+    }
+  }
+  std::vector<double> from_root(n);
+  distancesFrom(root, from_root.data());
+  auto farthest = [&](const std::vector<double>& d) {
+    std::uint32_t best = root;
+    for (std::uint32_t v = 0; v < n; ++v)
+      if (std::isfinite(d[v]) && d[v] > d[best]) best = v;
+    return best;
+  };
+  std::vector<double> nearest(n, kInf);  // distance to the nearest chosen landmark
+  std::uint32_t next = farthest(from_root);
+  std::vector<double> by_landmark;  // landmark-major while choosing
+  for (std::uint32_t l = 0; l < wanted; ++l) {
+    landmarks_.push_back(next);
+    by_landmark.resize(static_cast<std::size_t>(l + 1) * n);
+    double* d = by_landmark.data() + static_cast<std::size_t>(l) * n;
+    distancesFrom(next, d);
+    for (std::uint32_t v = 0; v < n; ++v) nearest[v] = std::min(nearest[v], d[v]);
+    next = farthest(nearest);
+    if (!(nearest[next] > 0.0)) break;  // every node of the component is a landmark
+  }
+  // Node-major for the search: one node's distances side by side.
+  const std::size_t L = landmarks_.size();
+  landmark_dist_.resize(L * n);
+  for (std::size_t l = 0; l < L; ++l)
+    for (std::uint32_t v = 0; v < n; ++v) landmark_dist_[v * L + l] = by_landmark[l * n + v];
+}
+
+void HiTMapBacktrace::connect(const ob::State* s, std::vector<Link>& links) {
+  links.clear();
+  visitNear(state_spaces::positionOf(s), connection_radius_m_, near_);
+  for (const auto& [d, i] : near_) {
     if (static_cast<int>(links.size()) >= connection_k_) break;
     ++motions_checked_;
     if (si_->checkMotion(s, states_[i])) links.push_back({i, d});
   }
-  return links;
 }
 
 bool HiTMapBacktrace::edgeValid(std::uint32_t e) {
@@ -118,38 +294,70 @@ bool HiTMapBacktrace::edgeValid(std::uint32_t e) {
 }
 
 bool HiTMapBacktrace::search(const std::vector<Link>& from, const std::vector<Link>& to,
-                             const ob::PlannerTerminationCondition& ptc, std::vector<std::uint32_t>& nodes_out,
-                             const Vec2& goal_O) {
+                             const ob::PlannerTerminationCondition& ptc, const Vec2& goal_O,
+                             std::vector<std::uint32_t>& nodes_out, std::vector<std::uint32_t>& edges_out) {
   // A* from a virtual start (the start's links) to a virtual goal (node n, entered through the goal's links).
   // Without goal links (approximation): Dijkstra over everything reachable, ending at the reached node nearest
   // to the goal.
   const auto n = static_cast<std::uint32_t>(graph_.nodes.size());
   const std::uint32_t goal = n;
-  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
-  const double inf = std::numeric_limits<double>::infinity();
   const bool exact = !to.empty();
-  std::vector<double> g(n + 1, inf);
-  std::vector<std::uint32_t> parent(n + 1, kNone);
-  std::vector<std::uint8_t> closed(n + 1, 0);
-  std::vector<double> goal_link(n, inf);
-  for (const Link& l : to) goal_link[l.node] = std::min(goal_link[l.node], l.length_m);
-  auto h = [&](std::uint32_t v) { return exact && v < n ? (graph_.nodes[v] - goal_O).norm() : 0.0; };
-  using Item = std::pair<double, std::uint32_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
-  for (const Link& l : from)
-    if (l.length_m < g[l.node]) {
-      g[l.node] = l.length_m;
-      open.emplace(g[l.node] + h(l.node), l.node);
+  const std::size_t L = landmarks_.size();
+  if (++search_stamp_ == 0) {  // wrapped: every stamp is stale
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    search_stamp_ = 1;
+  }
+  // Lower bound on the way from v to the goal: the larger of the straight distance and, per landmark l, the
+  // ALT bound against the goal's links j taken together: d(v, t_j) + link_j >= max(A_l - d_l(v), d_l(v) - B_l)
+  // with A_l = min_j (d_l(t_j) + link_j), B_l = max_j (d_l(t_j) - link_j). Every term is consistent (d_l changes
+  // along an edge by at most its length), so is their max. An infinite d_l(v) against finite ones: another
+  // component, no way (inf); inf - inf is NaN, which std::max(h, NaN) ignores.
+  alt_a_.assign(L, kInf);
+  alt_b_.assign(L, -kInf);
+  for (const Link& l : to) {
+    const double* dt = landmark_dist_.data() + static_cast<std::size_t>(l.node) * L;
+    for (std::size_t k = 0; k < L; ++k) {
+      alt_a_[k] = std::min(alt_a_[k], dt[k] + l.length_m);
+      alt_b_[k] = std::max(alt_b_[k], dt[k] - l.length_m);
     }
+  }
+  auto heuristic = [&](std::uint32_t v) {
+    if (!exact || v == goal) return 0.0;
+    double h = (graph_.nodes[v] - goal_O).norm();
+    const double* dv = landmark_dist_.data() + static_cast<std::size_t>(v) * L;
+    for (std::size_t k = 0; k < L; ++k) {
+      h = std::max(h, alt_a_[k] - dv[k]);
+      h = std::max(h, dv[k] - alt_b_[k]);
+    }
+    return h;
+  };
+  auto touch = [&](std::uint32_t v) {
+    if (stamp_[v] == search_stamp_) return;
+    stamp_[v] = search_stamp_;
+    g_[v] = kInf;
+    parent_[v] = kNone;
+    parent_edge_[v] = kNone;
+    closed_[v] = 0;
+    h_[v] = heuristic(v);
+  };
+  heap_.clear();
+  for (const Link& l : from) {
+    touch(l.node);
+    if (l.length_m < g_[l.node] && std::isfinite(h_[l.node])) {
+      g_[l.node] = l.length_m;
+      heapPush(heap_, g_[l.node] + h_[l.node], l.node);
+    }
+  }
+  touch(goal);
   std::uint32_t best = kNone;  // approximation: the closed node nearest to the goal
-  double best_d = inf;
+  double best_d = kInf;
   std::size_t popped = 0;
-  while (!open.empty()) {
-    const auto [f, v] = open.top();
-    open.pop();
-    if (closed[v]) continue;
-    closed[v] = 1;
+  while (!heap_.empty()) {
+    const std::uint32_t v = heapPop(heap_).second;
+    if (closed_[v]) continue;
+    closed_[v] = 1;
     if (v == goal) break;
+    ++nodes_expanded_;
     if ((++popped & 255u) == 0 && ptc) return false;
     if (!exact) {
       const double d = (graph_.nodes[v] - goal_O).norm();
@@ -157,34 +365,43 @@ bool HiTMapBacktrace::search(const std::vector<Link>& from, const std::vector<Li
         best_d = d;
         best = v;
       }
+    } else {
+      for (const Link& l : to)
+        if (l.node == v && g_[v] + l.length_m < g_[goal]) {
+          g_[goal] = g_[v] + l.length_m;
+          parent_[goal] = v;
+          heapPush(heap_, g_[goal], goal);
+        }
     }
-    if (exact && goal_link[v] < inf && g[v] + goal_link[v] < g[goal]) {
-      g[goal] = g[v] + goal_link[v];
-      parent[goal] = v;
-      open.emplace(g[goal], goal);
-    }
-    for (const std::uint32_t* it = incident_.data() + offsets_[v]; it != incident_.data() + offsets_[v + 1]; ++it) {
-      if (edge_state_[*it] == 2) continue;
-      const auto& e = graph_.edges[*it];
-      const std::uint32_t w = e.a == v ? e.b : e.a;
-      if (closed[w]) continue;
-      const double gw = g[v] + e.length_m;
-      if (gw < g[w]) {
-        g[w] = gw;
-        parent[w] = v;
-        open.emplace(gw + h(w), w);
+    for (std::uint32_t k = offsets_[v]; k < offsets_[v + 1]; ++k) {
+      const Arc& a = arcs_[k];
+      if (edge_state_[a.edge] == 2) continue;
+      touch(a.to);
+      if (closed_[a.to]) continue;
+      const double gw = g_[v] + a.length_m;
+      if (gw < g_[a.to] && std::isfinite(h_[a.to])) {
+        g_[a.to] = gw;
+        parent_[a.to] = v;
+        parent_edge_[a.to] = a.edge;
+        heapPush(heap_, gw + h_[a.to], a.to);
       }
     }
   }
-  const std::uint32_t end = exact ? (closed[goal] ? parent[goal] : kNone) : best;
+  const std::uint32_t end = exact ? (closed_[goal] ? parent_[goal] : kNone) : best;
   nodes_out.clear();
+  edges_out.clear();
   if (end == kNone) return false;
-  for (std::uint32_t v = end; v != kNone; v = parent[v]) nodes_out.push_back(v);
+  for (std::uint32_t v = end; v != kNone; v = parent_[v]) {
+    nodes_out.push_back(v);
+    if (parent_edge_[v] != kNone) edges_out.push_back(parent_edge_[v]);
+  }
   std::reverse(nodes_out.begin(), nodes_out.end());
+  std::reverse(edges_out.begin(), edges_out.end());
   return true;
 }
 
 ob::PlannerStatus HiTMapBacktrace::solve(const ob::PlannerTerminationCondition& ptc) {
+  const auto t_in = ompl::time::now();
   checkValidity();
   auto* goal_region = dynamic_cast<ob::GoalSampleableRegion*>(pdef_->getGoal().get());
   if (goal_region == nullptr) {
@@ -192,6 +409,8 @@ ob::PlannerStatus HiTMapBacktrace::solve(const ob::PlannerTerminationCondition& 
     return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
   }
   motions_checked_ = 0;
+  nodes_expanded_ = 0;
+  connect_s_ = search_s_ = edges_s_ = 0.0;
   pis_.restart();  // a second solve() on the same problem reads its start and goal again
   const ob::State* start = pis_.nextStart();
   if (start == nullptr) {
@@ -204,9 +423,15 @@ ob::PlannerStatus HiTMapBacktrace::solve(const ob::PlannerTerminationCondition& 
     return ob::PlannerStatus::INVALID_GOAL;
   }
   const Vec2 goal_O = state_spaces::positionOf(goal);
+  auto t = ompl::time::now();
+  auto lap = [&t](double& acc) {
+    const auto now = ompl::time::now();
+    acc += ompl::time::seconds(now - t);
+    t = now;
+  };
 
-  const std::vector<Link> from = connect(start);
-  const std::vector<Link> to = connect(goal);
+  connect(start, from_);
+  connect(goal, to_);
   // The direct motion, when the two are as near as a connection may be.
   const double direct_m = si_->distance(start, goal);
   bool direct = false;
@@ -214,9 +439,14 @@ ob::PlannerStatus HiTMapBacktrace::solve(const ob::PlannerTerminationCondition& 
     ++motions_checked_;
     direct = si_->checkMotion(start, goal);
   }
-  if (from.empty() && !direct) {
+  lap(connect_s_);
+  auto finish = [&](ob::PlannerStatus status) {
+    solve_s_ = ompl::time::seconds(ompl::time::now() - t_in);
+    return status;
+  };
+  if (from_.empty() && !direct) {
     OMPL_INFORM("%s: the start joins no roadmap node within %.2f m", getName().c_str(), connection_radius_m_);
-    return ob::PlannerStatus::TIMEOUT;
+    return finish(ob::PlannerStatus::TIMEOUT);
   }
 
   auto pathOf = [&](const std::vector<std::uint32_t>& ids, bool to_goal) {
@@ -226,50 +456,46 @@ ob::PlannerStatus HiTMapBacktrace::solve(const ob::PlannerTerminationCondition& 
     if (to_goal) path->append(goal);
     return path;
   };
-  auto firstRefused = [&](const std::vector<std::uint32_t>& ids) {
-    // Edges between consecutive nodes: the shortest edge joining the pair (the search used it).
-    bool all_ok = true;
-    for (std::size_t k = 0; k + 1 < ids.size(); ++k) {
-      std::uint32_t best_e = std::numeric_limits<std::uint32_t>::max();
-      for (const std::uint32_t* it = incident_.data() + offsets_[ids[k]]; it != incident_.data() + offsets_[ids[k] + 1]; ++it) {
-        const auto& e = graph_.edges[*it];
-        if (edge_state_[*it] == 2) continue;
-        if ((e.a == ids[k + 1] || e.b == ids[k + 1]) &&
-            (best_e == std::numeric_limits<std::uint32_t>::max() || e.length_m < graph_.edges[best_e].length_m))
-          best_e = *it;
-      }
-      if (best_e == std::numeric_limits<std::uint32_t>::max() || !edgeValid(best_e)) all_ok = false;
-    }
-    return !all_ok;
+  // Lazy edge checks along a found path: true when one is refused (it is out of the graph now).
+  auto refusedOnPath = [&]() {
+    bool refused = false;
+    for (const std::uint32_t e : edge_ids_)
+      if (!edgeValid(e)) refused = true;
+    lap(edges_s_);
+    return refused;
   };
 
   // Exact: the graph path, unless the direct motion is shorter.
-  std::vector<std::uint32_t> ids;
-  while (!to.empty() && !from.empty()) {
-    if (ptc) return ob::PlannerStatus::TIMEOUT;
-    if (!search(from, to, ptc, ids, goal_O)) break;
-    if (!firstRefused(ids)) break;
-    ids.clear();  // a refused edge: it is out of the graph now; search again
+  ids_.clear();
+  while (!to_.empty() && !from_.empty()) {
+    if (ptc) return finish(ob::PlannerStatus::TIMEOUT);
+    const bool found = search(from_, to_, ptc, goal_O, ids_, edge_ids_);
+    lap(search_s_);
+    if (!found) break;
+    if (!refusedOnPath()) break;
+    ids_.clear();  // search again without the refused edge
   }
-  if (!ids.empty() || direct) {
-    double graph_m = std::numeric_limits<double>::infinity();
-    if (!ids.empty()) graph_m = pathOf(ids, true)->length();
-    auto path = direct && direct_m <= graph_m ? pathOf({}, true) : pathOf(ids, true);
+  if (!ids_.empty() || direct) {
+    std::shared_ptr<og::PathGeometric> path;
+    if (!ids_.empty()) path = pathOf(ids_, true);
+    if (direct && (!path || direct_m <= path->length())) path = pathOf({}, true);
     pdef_->addSolutionPath(path, false, 0.0, getName());
-    return ob::PlannerStatus::EXACT_SOLUTION;
+    return finish(ob::PlannerStatus::EXACT_SOLUTION);
   }
-  if (ptc) return ob::PlannerStatus::TIMEOUT;
+  if (ptc) return finish(ob::PlannerStatus::TIMEOUT);
 
   // Approximate: to the reachable node nearest to the goal.
   while (true) {
-    if (!search(from, {}, ptc, ids, goal_O)) return ob::PlannerStatus::TIMEOUT;
-    if (!firstRefused(ids)) break;
+    const bool found = search(from_, {}, ptc, goal_O, ids_, edge_ids_);
+    lap(search_s_);
+    if (!found) return finish(ob::PlannerStatus::TIMEOUT);
+    if (!refusedOnPath()) break;
   }
-  auto path = pathOf(ids, false);
+  auto path = pathOf(ids_, false);
   double difference = 0.0;
   pdef_->getGoal()->isSatisfied(path->getState(path->getStateCount() - 1), &difference);
   pdef_->addSolutionPath(path, true, difference, getName());
-  return ob::PlannerStatus::APPROXIMATE_SOLUTION;
+  return finish(ob::PlannerStatus::APPROXIMATE_SOLUTION);
 }
 
 void HiTMapBacktrace::getPlannerData(ob::PlannerData& data) const {
@@ -282,6 +508,13 @@ void HiTMapBacktrace::getPlannerData(ob::PlannerData& data) const {
   data.properties["graph nodes INTEGER"] = std::to_string(graph_.nodes.size());
   data.properties["motions checked INTEGER"] = std::to_string(motions_checked_);
   data.properties["edges refused INTEGER"] = std::to_string(edges_refused_);
+  data.properties["nodes expanded INTEGER"] = std::to_string(nodes_expanded_);
+  // Where the last solve() spent its time (seconds), inside solve() itself: Benchmark's "time REAL" also holds
+  // its termination-condition thread's start and join.
+  data.properties["solve time REAL"] = std::to_string(solve_s_);
+  data.properties["connect time REAL"] = std::to_string(connect_s_);
+  data.properties["search time REAL"] = std::to_string(search_s_);
+  data.properties["edge check time REAL"] = std::to_string(edges_s_);
 }
 
 }  // namespace hitmap::planners

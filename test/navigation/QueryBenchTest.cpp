@@ -97,6 +97,13 @@ Log parseLog(const std::string& path) {
   return log;
 }
 
+// The runs of one planner block with a given property as numbers.
+std::vector<long> column(const LogPlanner& p, const std::string& property) {
+  std::vector<long> out;
+  for (const auto& run : p.runs) out.push_back(std::stol(run.at(property)));
+  return out;
+}
+
 // Exit 2, exactly one stderr line, and it contains `what`.
 void expectRefused(const std::vector<std::string>& args, const std::string& what) {
   SCOPED_TRACE(what);
@@ -127,6 +134,12 @@ TEST(QueryBench, ShortRunOnBugtrapWritesLogsWhereHiTMapSolvesEveryQuery) {
   EXPECT_EQ(h["exact"].get<int>(), 4);
   EXPECT_DOUBLE_EQ(h["success_rate"].get<double>(), 1.0);
   EXPECT_GE(h["length_m_median"].get<double>(), 2.0);  // at least the straight distance of a query
+  EXPECT_EQ(j["keep_edge_checks"], false);
+  EXPECT_DOUBLE_EQ(j["progress_period_s"].get<double>(), 0.01);
+  // Its time inside solve() is part of the run's time; the rest is Benchmark's.
+  EXPECT_GT(h["solve_s_median"].get<double>(), 0.0);
+  EXPECT_GE(h["benchmark_overhead_s_median"].get<double>(), 0.0);
+  EXPECT_FALSE(j["results"]["PRM"].contains("solve_s_median"));
   for (const char* p : {"PRM", "RRT", "RRTstar"}) EXPECT_EQ(j["results"][p]["runs"].get<int>(), 4) << p;
   EXPECT_TRUE(j["ratios"]["hitmap_vs_RRTstar_length"].is_number() || j["results"]["RRTstar"]["exact"] == 0);
 
@@ -148,8 +161,12 @@ TEST(QueryBench, ShortRunOnBugtrapWritesLogsWhereHiTMapSolvesEveryQuery) {
                   log.planners[p].properties.end())
             << names[p] << " " << col;
     }
+    // Every run pays its own checks (Benchmark's clear() forgets them): the same count each run.
+    const auto checked = column(log.planners[0], "motions checked INTEGER");
+    for (const long c : checked) EXPECT_EQ(c, checked.front());
     for (const auto& run : log.planners[0].runs) {
       EXPECT_EQ(run.at("solved BOOLEAN"), "1");
+      EXPECT_EQ(run.at("correct solution BOOLEAN"), "1");  // PathGeometric::check on the benchmark's SpaceInformation
       EXPECT_EQ(run.at("approximate solution BOOLEAN"), "0");
       EXPECT_EQ(run.at("graph nodes INTEGER"), std::to_string(j["exploration"]["roadmap_nodes"].get<int>()));
     }
@@ -168,6 +185,37 @@ TEST(QueryBench, ShortRunOnBugtrapWritesLogsWhereHiTMapSolvesEveryQuery) {
   }
 }
 
+// --keep-edge-checks: the first run of a query checks the path's edges, the later runs only the start and goal
+// connections (at most query.connection_k = 5 each, plus the direct motion); the path stays the same and correct.
+// (Without it every run checks as much as the first: the test above.)
+TEST(QueryBench, KeptEdgeChecksAreNotCheckedAgainInLaterRuns) {
+  SCOPED_TRACE("seed 3");
+  const auto out = scratchDir() / "keep";
+  const auto r = runHitmap({"query-bench", "--world", "scene:bugtrap", "--planners", "hitmap", "--runs", "3",
+                            "--queries", "2", "--seed", "3", "--frames", "300", "--keep-edge-checks", "--out",
+                            out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.lastLine());
+  EXPECT_EQ(j["keep_edge_checks"], true);
+  for (const auto& path_json : j["logs"]) {
+    const Log log = parseLog(path_json.get<std::string>());
+    ASSERT_EQ(log.planners.size(), 1u);
+    const auto& p = log.planners[0];
+    const auto checked = column(p, "motions checked INTEGER");
+    const auto segments = column(p, "solution segments INTEGER");
+    ASSERT_EQ(checked.size(), 3u);
+    // The first run checks every graph edge on its path (segments - 2 of them) and at least two connections.
+    EXPECT_GE(checked[0], segments[0]);
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_EQ(p.runs[k].at("correct solution BOOLEAN"), "1") << k;
+      EXPECT_EQ(segments[k], segments[0]) << k;
+      if (k > 0) {
+        EXPECT_LE(checked[k], 11) << k;
+      }
+    }
+  }
+}
+
 TEST(QueryBench, BadInputExitsTwoWithOneLine) {
   const std::string out = (scratchDir() / "bad").string();
   expectRefused({"query-bench", "--world", "scene:bugtrap", "--planners", "hitmap,RTT", "--out", out},
@@ -177,6 +225,9 @@ TEST(QueryBench, BadInputExitsTwoWithOneLine) {
                 "--runs");
   expectRefused({"query-bench", "--world", "scene:bugtrap", "--planners", "hitmap", "--checker", "ode", "--out", out},
                 "checker");
+  expectRefused({"query-bench", "--world", "scene:bugtrap", "--planners", "hitmap", "--progress-period", "0", "--out",
+                 out},
+                "--progress-period");
 }
 
 // The exploration planner ompl:<Name> (OmplReplanner) in an episode: it re-plans every frame on its own global

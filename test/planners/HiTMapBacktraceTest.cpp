@@ -1,7 +1,9 @@
 // HiTMapBacktrace (an ompl::base::Planner over HiTMap's roadmap) on a hand-made map and graph: a 4 x 4 m room
 // at 0.1 m split by a wall (x 1.9-2.1 m, y 0-3 m) with a gap above it; the graph goes around the wall, plus one
 // shortcut edge straight through it that the lazy edge check must refuse. The expected paths and lengths are
-// worked out by hand. Also the OMPL planner factory and the registry's ompl:<Name> entries.
+// worked out by hand. On seeded random graphs in the same room: the spatial index against a scan of all nodes,
+// and the returned path against a brute-force Dijkstra over the edges the motion validator accepts (with and
+// without ALT landmarks). Also the OMPL planner factory and the registry's ompl:<Name> entries.
 #include "hitmap/planners/ompl_query/HiTMapBacktrace.h"
 
 #include <gtest/gtest.h>
@@ -9,10 +11,16 @@
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/geometric/PathGeometric.h>
 
+#include <algorithm>
+#include <limits>
 #include <memory>
+#include <queue>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "hitmap/common/Error.h"
+#include "hitmap/common/Rng.h"
 #include "hitmap/planners/Registry.h"
 #include "hitmap/planners/ompl_query/OmplReplanner.h"
 #include "hitmap/state_spaces/LocalMapSpace.h"
@@ -99,6 +107,189 @@ TEST(HiTMapBacktrace, FindsTheGraphsShortestValidPath) {
   EXPECT_NEAR(pathOf(r).length(), 0.5 + 2.5 + 2.0 + 2.5 + 0.5, 1e-9);
   EXPECT_TRUE(pathOf(r).check());
   EXPECT_EQ(planner.edgesRefused(), 1u);
+}
+
+TEST(HiTMapBacktrace, ClearForgetsEdgeChecksUnlessTheyAreKept) {
+  const auto si = wallRoom();
+  const RoadmapGraph g = aroundTheWall();
+  // Checks per solve from scratch: start - n0 and n3 - goal (the only nodes within 1 m), then the shortcut n0-n3
+  // (refused) and n0-n1, n1-n2, n2-n3.
+  HiTMapBacktrace forgets(si, g);
+  EXPECT_FALSE(forgets.getKeepEdgeChecks());
+  for (int k = 0; k < 2; ++k) {
+    const Outcome r = solve(forgets, si, Vec2(1.0, 0.5), Vec2(3.0, 0.5));  // solve() calls clear() first
+    ASSERT_EQ(r.status, ob::PlannerStatus::EXACT_SOLUTION);
+    EXPECT_EQ(forgets.motionsChecked(), 6u) << k;
+    EXPECT_EQ(forgets.edgesRefused(), 1u) << k;
+  }
+  HiTMapBacktrace keeps(si, g);
+  keeps.params().setParam("keep_edge_checks", "1");
+  EXPECT_TRUE(keeps.getKeepEdgeChecks());
+  const Outcome first = solve(keeps, si, Vec2(1.0, 0.5), Vec2(3.0, 0.5));
+  EXPECT_EQ(keeps.motionsChecked(), 6u);
+  EXPECT_EQ(keeps.edgesRefused(), 1u);
+  // After clear(): only the two connections are checked again; the refused shortcut stays out; the same path.
+  const Outcome second = solve(keeps, si, Vec2(1.0, 0.5), Vec2(3.0, 0.5));
+  ASSERT_EQ(second.status, ob::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_EQ(keeps.motionsChecked(), 2u);
+  EXPECT_EQ(keeps.edgesRefused(), 0u);  // refusals since clear()
+  expectPath(pathOf(second), {Vec2(1.0, 0.5), g.nodes[0], g.nodes[1], g.nodes[2], g.nodes[3], Vec2(3.0, 0.5)});
+  EXPECT_TRUE(pathOf(second).check());
+  // Another query reuses them too: n0-n1-n2 are known valid; only the connections are checked (start - n0; the
+  // goal to n2 and to n5, both within 1 m).
+  const Outcome third = solve(keeps, si, Vec2(1.0, 0.6), Vec2(3.0, 3.0));
+  ASSERT_EQ(third.status, ob::PlannerStatus::EXACT_SOLUTION);
+  expectPath(pathOf(third), {Vec2(1.0, 0.6), g.nodes[0], g.nodes[1], g.nodes[2], Vec2(3.0, 3.0)});
+  EXPECT_EQ(keeps.motionsChecked(), 3u);
+}
+
+TEST(HiTMapBacktrace, LandmarksLieInTheLargestComponent) {
+  const auto si = wallRoom();
+  HiTMapBacktrace planner(si, aroundTheWall());
+  // n5 is alone; the 5 nodes of the other component are all landmarks before the default 8 are reached.
+  EXPECT_EQ(planner.getLandmarks(), 5);
+  planner.params().setParam("landmarks", "2");
+  EXPECT_EQ(planner.getLandmarks(), 2);
+  planner.setLandmarks(0);
+  EXPECT_EQ(planner.getLandmarks(), 0);
+  try {
+    planner.setLandmarks(-1);
+    FAIL() << "no error";
+  } catch (const hitmap::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("HiTMapBacktrace: landmarks must be >= 0, got -1"), std::string::npos)
+        << e.what();
+  }
+}
+
+namespace {
+
+// n nodes uniform in [0.2, 3.8]^2 and an edge (length: the straight distance) between every pair nearer than
+// edge_m; some cross the wall or end in it.
+RoadmapGraph randomGraph(hitmap::Rng& rng, int n, double edge_m) {
+  RoadmapGraph g;
+  for (int i = 0; i < n; ++i) g.nodes.emplace_back(rng.uniform(0.2, 3.8), rng.uniform(0.2, 3.8));
+  for (std::uint32_t a = 0; a < g.nodes.size(); ++a)
+    for (std::uint32_t b = a + 1; b < g.nodes.size(); ++b) {
+      const double d = (g.nodes[a] - g.nodes[b]).norm();
+      if (d < edge_m) g.edges.push_back({a, b, d});
+    }
+  return g;
+}
+
+std::vector<std::pair<double, std::uint32_t>> bruteNear(const RoadmapGraph& g, const Vec2& p, double r) {
+  std::vector<std::pair<double, std::uint32_t>> out;
+  for (std::uint32_t i = 0; i < g.nodes.size(); ++i) {
+    const double d = (g.nodes[i] - p).norm();
+    if (d <= r) out.emplace_back(d, i);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+ob::ScopedState<> stateAt(const ob::SpaceInformationPtr& si, const Vec2& p) {
+  ob::ScopedState<> s(si->getStateSpace());
+  hitmap::state_spaces::setPosition(s.get(), p);
+  return s;
+}
+
+using Adjacency = std::vector<std::vector<std::pair<std::uint32_t, double>>>;
+
+// The graph's edges the motion validator accepts.
+Adjacency validAdjacency(const ob::SpaceInformationPtr& si, const RoadmapGraph& g) {
+  Adjacency adj(g.nodes.size());
+  for (const auto& e : g.edges)
+    if (si->checkMotion(stateAt(si, g.nodes[e.a]).get(), stateAt(si, g.nodes[e.b]).get())) {
+      adj[e.a].emplace_back(e.b, e.length_m);
+      adj[e.b].emplace_back(e.a, e.length_m);
+    }
+  return adj;
+}
+
+// The length the planner must find: the k nearest nodes within r each end joins (in distance order, each
+// accepted by the motion validator), Dijkstra over the valid edges, or the direct motion.
+double bruteLength(const ob::SpaceInformationPtr& si, const RoadmapGraph& g, const Adjacency& adj, const Vec2& a,
+                   const Vec2& b, int k, double r) {
+  const double inf = std::numeric_limits<double>::infinity();
+  auto links = [&](const Vec2& p) {
+    std::vector<std::pair<double, std::uint32_t>> out;
+    const auto s = stateAt(si, p);
+    for (const auto& [d, i] : bruteNear(g, p, r)) {
+      if (static_cast<int>(out.size()) >= k) break;
+      if (si->checkMotion(s.get(), stateAt(si, g.nodes[i]).get())) out.emplace_back(d, i);
+    }
+    return out;
+  };
+  std::vector<double> dist(g.nodes.size(), inf);
+  using Item = std::pair<double, std::uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  for (const auto& [d, i] : links(a))
+    if (d < dist[i]) open.emplace(dist[i] = d, i);
+  while (!open.empty()) {
+    const auto [d, v] = open.top();
+    open.pop();
+    if (d > dist[v]) continue;
+    for (const auto& [w, len] : adj[v])
+      if (d + len < dist[w]) open.emplace(dist[w] = d + len, w);
+  }
+  double best = inf;
+  for (const auto& [d, j] : links(b)) best = std::min(best, dist[j] + d);
+  if ((a - b).norm() <= r && si->checkMotion(stateAt(si, a).get(), stateAt(si, b).get()))
+    best = std::min(best, (a - b).norm());
+  return best;
+}
+
+}  // namespace
+
+TEST(HiTMapBacktrace, SpatialIndexReturnsWhatAScanOfAllNodesReturns) {
+  const std::uint64_t seed = 17;
+  SCOPED_TRACE("seed " + std::to_string(seed));
+  hitmap::Rng rng(seed);
+  const auto si = wallRoom();
+  const RoadmapGraph g = randomGraph(rng, 400, 0.0);
+  HiTMapBacktrace planner(si, g);
+  for (const double cell_m : {1.0, 0.25, 3.0}) {  // the index as built for each connection radius
+    planner.setConnectionRadius(cell_m);
+    planner.setup();
+    for (int q = 0; q < 200; ++q) {
+      const Vec2 p(rng.uniform(-1.0, 5.0), rng.uniform(-1.0, 5.0));  // some outside the nodes' box
+      const double r = rng.uniform(0.0, 2.5);
+      EXPECT_EQ(planner.nodesWithin(p, r), bruteNear(g, p, r)) << "cell " << cell_m << " query " << q;
+    }
+    EXPECT_EQ(planner.nodesWithin(Vec2(2.0, 2.0), 10.0).size(), g.nodes.size());
+    EXPECT_EQ(planner.nodesWithin(Vec2(50.0, -40.0), 1.0).size(), 0u);
+  }
+}
+
+TEST(HiTMapBacktrace, ReturnsTheShortestPathOverTheEdgesTheValidatorAccepts) {
+  const std::uint64_t seed = 5;
+  SCOPED_TRACE("seed " + std::to_string(seed));
+  hitmap::Rng rng(seed);
+  const auto si = wallRoom();
+  const RoadmapGraph g = randomGraph(rng, 250, 0.5);
+  HiTMapBacktrace with_landmarks(si, g), euclid_only(si, g);
+  euclid_only.setLandmarks(0);
+  const Adjacency adj = validAdjacency(si, g);
+  EXPECT_EQ(with_landmarks.getLandmarks(), 8);
+  int compared = 0;
+  for (int q = 0; q < 60; ++q) {
+    Vec2 a, b;
+    do {
+      a = Vec2(rng.uniform(0.0, 4.0), rng.uniform(0.0, 4.0));
+      b = Vec2(rng.uniform(0.0, 4.0), rng.uniform(0.0, 4.0));
+    } while (!si->isValid(stateAt(si, a).get()) || !si->isValid(stateAt(si, b).get()));
+    const double expected = bruteLength(si, g, adj, a, b, 5, 1.0);
+    if (!std::isfinite(expected)) continue;
+    ++compared;
+    for (HiTMapBacktrace* planner : {&with_landmarks, &euclid_only}) {
+      const Outcome r = solve(*planner, si, a, b);
+      ASSERT_EQ(r.status, ob::PlannerStatus::EXACT_SOLUTION) << "query " << q;
+      EXPECT_NEAR(pathOf(r).length(), expected, 1e-9) << "query " << q << " landmarks " << planner->getLandmarks();
+      EXPECT_TRUE(pathOf(r).check()) << "query " << q;
+    }
+    // The landmark bound is at least the straight distance: never more nodes closed.
+    EXPECT_LE(with_landmarks.nodesExpanded(), euclid_only.nodesExpanded()) << "query " << q;
+  }
+  EXPECT_GE(compared, 40);
 }
 
 TEST(HiTMapBacktrace, WithoutEdgeValidationTheShortcutMakesAPathOmplRefuses) {
