@@ -59,5 +59,6 @@ frontiers:
   window_edge_is_frontier: false         # cells beyond the window edge count as unknown
 initial_ground_radius_m: 0.0             # unknown cells this near the first pose are assumed ground (0: off)
 initial_ground_sigma_m: 0.02             # standard deviation of that assumed ground
+footprint_ground_radius_m: 0.0           # unknown cells this near the robot are assumed ground every frame (0: off)
 remember_seen: true                      # cells the rolling window forgot make no frontier (map::SeenMask)
 hide_unknown_beside_obstacles: true      # unknown cells next to an obstacle count as hidden for the mask the controller drives on

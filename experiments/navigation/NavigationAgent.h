@@ -24,6 +24,7 @@ class NavigationAgent : public sim::Agent {
     HiTMap::Params map = [] {
       HiTMap::Params m;
       m.mapper.initial_ground_radius_m = 0.5;
+      m.mapper.footprint_ground_radius_m = 0.2;  // the robot's disc (DESIGN 5.2)
       return m;
     }();
     planners::PurePursuitController::Params controller;

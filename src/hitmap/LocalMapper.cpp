@@ -1,5 +1,6 @@
 #include "hitmap/hitmap/LocalMapper.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "hitmap/common/Error.h"
@@ -17,6 +18,8 @@ LocalMapper::LocalMapper(const Params& params)
     throw Error("LocalMapper: initial_ground_radius_m must be finite and >= 0");
   if (!std::isfinite(params.initial_ground_sigma_m) || !(params.initial_ground_sigma_m > 0.0))
     throw Error("LocalMapper: initial_ground_sigma_m must be finite and > 0");
+  if (!std::isfinite(params.footprint_ground_radius_m) || params.footprint_ground_radius_m < 0.0)
+    throw Error("LocalMapper: footprint_ground_radius_m must be finite and >= 0");
 }
 
 LocalMappingTimes LocalMapper::update(const pcl::PointCloud<pcl::PointXYZ>& cloud_S, const Iso3& T_O_S,
@@ -25,8 +28,10 @@ LocalMappingTimes LocalMapper::update(const pcl::PointCloud<pcl::PointXYZ>& clou
   Timer total, stage;
   elevation_.moveTo(T_O_B.translation());
   last_integration_ = elevation_.integrate(cloud_S, T_O_S, base_z_O);
-  if (first_update_ && params_.initial_ground_radius_m > 0.0)
-    elevation_.assumeGround(T_O_B.translation(), params_.initial_ground_radius_m, base_z_O,
+  const double ground_radius_m =
+      std::max(first_update_ ? params_.initial_ground_radius_m : 0.0, params_.footprint_ground_radius_m);
+  if (ground_radius_m > 0.0)
+    elevation_.assumeGround(T_O_B.translation(), ground_radius_m, base_z_O,
                             params_.initial_ground_sigma_m * params_.initial_ground_sigma_m);
   first_update_ = false;
   times.integrate_ms = stage.elapsedMs();

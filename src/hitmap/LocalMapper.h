@@ -40,7 +40,11 @@ class LocalMapper {
     // height (LocalElevationMap::assumeGround): the robot stands there, and the camera never sees the cells
     // nearer than its minimum range. 0: off.
     double initial_ground_radius_m = 0.0;
-    double initial_ground_sigma_m = 0.02;  // the assumed ground's standard deviation
+    double initial_ground_sigma_m = 0.02;  // the assumed ground's standard deviation (also for the footprint's)
+    // Every update, Unknown cells within this radius of the robot are assumed ground at its base height too: its
+    // wheels stand there (costmap_2d's footprint clearing). The camera never sees the cells it passes beside within
+    // its minimum range, and a robot ringed by such cells could not move. 0: off.
+    double footprint_ground_radius_m = 0.0;
     // Remember which cells were ever known (map::SeenMask) so that cells the rolling window forgot make no
     // frontier. false: every Unknown cell in the window does (the window alone, as GEM's local map).
     bool remember_seen = true;

@@ -120,7 +120,7 @@ TEST_P(Conformance, NeverCollidesAndTheRequiredPlannersReachEveryReachableGoal) 
   std::snprintf(line, sizeof line,
                 "{\"planner\": \"%s\", \"world\": \"%s\", \"seed\": %d, \"termination\": \"%s\", \"frames\": %d, "
                 "\"max_frames\": %d, \"path_length_m\": %.3f, \"optimal_length_m\": %.3f, \"heading_reversals\": %d, "
-                "\"final_distance_m\": %.3f, \"wall_s\": %.3f, \"start\": [%.2f, %.2f, %.2f], \"goal\": [%.2f, %.2f]}\n",
+                "\"final_distance_m\": %.3f, \"wall_s\": %.3f, \"start\": [%.4f, %.4f, %.4f], \"goal\": [%.4f, %.4f]}\n",
                 planner.c_str(), uri.c_str(), seed_int, hitmap::sim::terminationName(r.termination), r.frames,
                 ep.max_frames, r.path_length_m, std::isfinite(q.optimal_m) ? q.optimal_m : -1.0, r.heading_reversals,
                 r.final_distance_m, wall_s, q.start.x, q.start.y, q.start.yaw, q.goal.x(), q.goal.y());

@@ -69,3 +69,40 @@ TEST(LocalMapper, LowWallSeenByTheLidarIsRefusedAndTheFloorBehindItIsTraversable
   EXPECT_GT(fr.reached_count, 100u);
 }
 
+
+// Footprint clearing: every update, the Unknown cells within footprint_ground_radius_m of the robot become ground at
+// its base height (its wheels stand there), not only those around the first pose; 0 leaves them Unknown.
+TEST(LocalMapper, FootprintGroundMakesTheCellsUnderTheRobotKnownEveryUpdate) {
+  for (const double radius : {0.0, 0.2}) {
+    SCOPED_TRACE("footprint_ground_radius_m " + std::to_string(radius));
+    LocalMapper::Params p;
+    p.elevation.size_m = 5.0;
+    p.elevation.resolution_m = 0.1;
+    p.footprint_ground_radius_m = radius;
+    LocalMapper mapper(p);
+    const pcl::PointCloud<pcl::PointXYZ> nothing;  // the camera sees nothing: only the footprint becomes known
+    for (double x : {1.0, 1.5, 2.0}) {
+      const Pose2 T_O_B(x, 1.0, 0.0);
+      hitmap::Iso3 T_O_S = hitmap::Iso3::Identity();
+      T_O_S.translation() = hitmap::Vec3(x, 1.0, 0.12);
+      mapper.update(nothing, T_O_S, T_O_B, 0.0);
+    }
+    const auto& t = mapper.traversability();
+    const auto g = t.grid();
+    int known = 0, known_far = 0;
+    for (int iy = 0; iy < g.size; ++iy)
+      for (int ix = 0; ix < g.size; ++ix) {
+        if (t.classes()[g.index(ix, iy)] == CellClass::Unknown) continue;
+        ++known;
+        const Vec2 c = g.cellCenter(ix, iy);
+        // Within the radius of one of the three poses (centre distance, with a cell's slack for the rasterisation).
+        bool near = false;
+        for (double x : {1.0, 1.5, 2.0}) near = near || (c - Vec2(x, 1.0)).norm() <= radius + 0.08;
+        if (!near) ++known_far;
+        EXPECT_EQ(t.classes()[g.index(ix, iy)], CellClass::Traversable);
+      }
+    EXPECT_EQ(known_far, 0);
+    if (radius == 0.0) EXPECT_EQ(known, 0);
+    else EXPECT_GE(known, 3 * 9);  // at least the 3 x 3 cells around each pose
+  }
+}
