@@ -14,13 +14,10 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
 constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
 
-}  // namespace
-
-namespace {
-
 // The straight line a-b passes a NonTraversable cell (sampled at a quarter cell): a free cell behind a wall or a
 // blocked spot is no way out of an inflated margin.
 bool crossesObstacle(const map::OccupancyGrid& map, const Vec2& a, const Vec2& b) {
+  if (map.classes.size() != map.grid.cellCount()) return false;  // a mask without classes: nothing to cross
   const double step = 0.25 * map.grid.resolution_m;
   const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
   for (int k = 0; k <= n; ++k) {
