@@ -3,7 +3,8 @@
 # ../shared/data, over two seeds (test/conformance/ConformanceTest.cpp). Builds, runs the ctest label
 # `conformance` on all cores, and writes results/conformance/runs.jsonl (one line per run) and summary.md
 # (success rates per planner and world). Exit status: ctest's (non-zero when a run broke a requirement).
-# Usage: scripts/conformance.sh [ctest -R filter]      Environment: HITMAP_JOBS (default: number of cores).
+# Usage: scripts/conformance.sh [ctest -R filter]      Environment: HITMAP_JOBS (default: number of cores);
+# HITMAP_CONFORMANCE_LARGE=1 also runs the global-map planners in scene:large (about 30 min each, skipped otherwise).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root/scripts/install-deps.sh"

@@ -14,8 +14,10 @@ using map::CellClass;
 using map::WindowGrid;
 
 // The wave's queue holds cells as (iy << 16 | ix), so no division by the window size per popped cell; the
-// cluster targets use int64 sums of up to size^3 squared (see update()). 1024 cells is 100 m at 0.1 m.
-constexpr int kMaxWindowCells = 1024;
+// cluster targets use int64 sums of up to size^3 and 128-bit squares of them (see update()). 8192 cells is 819 m
+// at 0.1 m (a baseline's global costmap over the 200 m `large` scene needs about 2000).
+constexpr int kMaxWindowCells = 8192;
+__extension__ using Int128 = __int128;  // GCC and Clang; __extension__ keeps -Wpedantic quiet
 constexpr std::uint8_t kSeen = 0x80;  // scratch bit of the clustering, cleared before update() returns
 
 constexpr std::uint8_t kUnknown = static_cast<std::uint8_t>(CellClass::Unknown);
@@ -219,7 +221,7 @@ void FrontierDetector::update(const WindowGrid& grid, const std::vector<CellClas
     cluster.first = static_cast<std::uint32_t>(out.cluster_cells.size());
     cluster.size = static_cast<std::uint32_t>(tail);
     // Exact integers: with T cells summing to (X, Y), |centre - centroid|^2 = ((T ix - X)^2 + (T iy - Y)^2) / T^2
-    // in cells, so ties are real ties (|T ix - X| <= s^3: int64 up to kMaxWindowCells).
+    // in cells, so ties are real ties (|T ix - X| <= s^3 fits int64, its square Int128, up to kMaxWindowCells).
     std::int64_t sum_x = 0;
     std::int64_t sum_y = 0;
     for (std::size_t k = 0; k < tail; ++k) {
@@ -230,12 +232,12 @@ void FrontierDetector::update(const WindowGrid& grid, const std::vector<CellClas
       sum_y += c / us;
     }
     const auto t = static_cast<std::int64_t>(tail);
-    std::int64_t best = -1;
+    Int128 best = -1;
     for (std::size_t k = 0; k < tail; ++k) {  // ascending, strict <: ties go to the smallest index
       const std::uint32_t c = queue[k];
-      const std::int64_t ex = t * (c % us) - sum_x;
-      const std::int64_t ey = t * (c / us) - sum_y;
-      const std::int64_t d2 = ex * ex + ey * ey;
+      const Int128 ex = t * static_cast<std::int64_t>(c % us) - sum_x;
+      const Int128 ey = t * static_cast<std::int64_t>(c / us) - sum_y;
+      const Int128 d2 = ex * ex + ey * ey;
       if (best < 0 || d2 < best) {
         best = d2;
         cluster.target_cell = c;

@@ -94,6 +94,11 @@ TEST_P(Conformance, NeverCollidesAndTheRequiredPlannersReachEveryReachableGoal) 
   const auto& [planner, uri, seed_int] = GetParam();
   const std::uint64_t seed = static_cast<std::uint64_t>(seed_int);
   SCOPED_TRACE(planner + " on " + uri + ", seed " + std::to_string(seed));
+  // The planners with a global map recompute it over the whole known area every frame (the cost the paper
+  // measures): in the 200 m large scene about 0.3 s per frame, half an hour per run. Opt in.
+  if (uri == "scene:large" && planner != "hitmap" && planner != "example_greedy" &&
+      std::getenv("HITMAP_CONFORMANCE_LARGE") == nullptr)
+    GTEST_SKIP() << planner << " on scene:large: about 30 min per run; set HITMAP_CONFORMANCE_LARGE=1 to run it";
   // A scene's layout changes with its own seed (seed - 1: the first run is the default layout of the episode
   // tests); a file world keeps its map and gets a start/goal pair from the seed.
   std::string path = uri + "?seed=" + std::to_string(seed - 1);

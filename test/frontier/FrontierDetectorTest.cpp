@@ -584,3 +584,45 @@ TEST(FrontierDetector, RefusesBadParametersAndInput) {
   expectContains(errorOf([&] { detector.update(window(10, -0.1), classes, mask, 1, 1, r); }),
                  {"FrontierDetector", "resolution_m"});
 }
+
+// A window wider than 1024 cells (a baseline's global costmap over the 200 m large scene is about 2000) with a
+// cluster big enough that the exact centroid arithmetic leaves int64: 3100 x 3100 cells, every even row free and
+// column 0 free, the rest unknown, so every free cell is a frontier cell of one cluster of about 4.8 million cells
+// (T * ix - X reaches 7.5e9, its square 5.6e19: int64 squares wrap, and a corner cell would win). Its target is the
+// cell nearest to the centroid, found by brute force.
+TEST(FrontierDetector, WideWindowsAndHugeClustersKeepTheExactTarget) {
+  const int s = 3100;
+  const WindowGrid g = window(s, 0.1, Vec2(0.0, 0.0));
+  std::vector<CellClass> classes(g.cellCount(), CellClass::Unknown);
+  for (int iy = 0; iy < s; ++iy)
+    for (int ix = 0; ix < s; ++ix)
+      if (iy % 2 == 0 || ix == 0) classes[g.index(ix, iy)] = CellClass::Traversable;
+  FrontierResult r;
+  FrontierDetector detector(params());
+  detector.update(g, classes, traversableMask(classes), 0, 0, r);
+  ASSERT_EQ(r.clusters.size(), 1u);
+  const FrontierCluster& c = r.clusters[0];
+  const std::size_t free_cells = static_cast<std::size_t>(s / 2) * s + s / 2;
+  EXPECT_EQ(c.size, free_cells);
+  double sx = 0.0, sy = 0.0;
+  for (int iy = 0; iy < s; ++iy)
+    for (int ix = 0; ix < s; ++ix)
+      if (classes[g.index(ix, iy)] == CellClass::Traversable) {
+        sx += ix;
+        sy += iy;
+      }
+  const double mx = sx / free_cells, my = sy / free_cells;
+  std::size_t best = 0;
+  double best_d2 = 1e300;
+  for (int iy = 0; iy < s; ++iy)
+    for (int ix = 0; ix < s; ++ix)
+      if (classes[g.index(ix, iy)] == CellClass::Traversable) {
+        const double d2 = (ix - mx) * (ix - mx) + (iy - my) * (iy - my);
+        if (d2 < best_d2) {
+          best_d2 = d2;
+          best = g.index(ix, iy);
+        }
+      }
+  EXPECT_EQ(c.target_cell, best) << "target (" << c.target_cell % s << ", " << c.target_cell / s << "), expected ("
+                                 << best % s << ", " << best / s << ")";
+}
