@@ -138,4 +138,11 @@ void BlockedSpots::paint(map::OccupancyGrid& grid, const Vec2& robot_O) const {
     }
 }
 
+const map::OccupancyGrid& BlockedSpots::applyTo(const map::OccupancyGrid& grid, const Vec2& robot_O) {
+  if (spots_.empty()) return grid;
+  painted_ = grid;
+  paint(painted_, robot_O);
+  return painted_;
+}
+
 }  // namespace hitmap::planners

@@ -52,7 +52,7 @@ class CornerRecovery {
 // pile up along the edge until the plan goes round (to a ramp).
 //
 // Use per step: update() with the frame, the controller's feedback on the plan given to remember() last and the
-// local map; paint() into the grid the search runs on while any spot is active; remember() the new plan.
+// local map; search on applyTo(the planner's grid); remember() the new plan.
 class BlockedSpots {
  public:
   struct Params {
@@ -76,18 +76,23 @@ class BlockedSpots {
   // The cells holding a spot's points, except those within robot_keep_m of robot_O, become NonTraversable in
   // `grid` (a planner's copy), free in no mask: no start cell is chosen across a spot either.
   void paint(map::OccupancyGrid& grid, const Vec2& robot_O) const;
+  // What a planner searches: `grid` itself while no spot is active, else a copy of it with the spots painted in
+  // (kept here, its buffers reused; valid until the next call).
+  const map::OccupancyGrid& applyTo(const map::OccupancyGrid& grid, const Vec2& robot_O);
   void remember(const std::vector<Vec2>& plan_O) { last_plan_ = plan_O; }
   bool active() const { return !spots_.empty(); }
   const std::vector<Spot>& spots() const { return spots_; }
   void clear() {
     spots_.clear();
     last_plan_.clear();
+    painted_ = {};
   }
 
  private:
   Params params_;
   std::vector<Spot> spots_;
   std::vector<Vec2> last_plan_;
+  map::OccupancyGrid painted_;
 };
 
 void bindParams(io::ParamTable& table, const std::string& prefix, BlockedSpots::Params& p);

@@ -55,7 +55,6 @@ void bindParams(io::ParamTable& t, const std::string& prefix, FrontierPlanner::P
 void FrontierPlanner::clear() {
   costmap_.reset();
   clear_ = {};
-  blocked_ = {};
   recovery_.clear();
   spots_.clear();
   times_ = {};
@@ -138,13 +137,7 @@ Plan FrontierPlanner::decide(const PlannerInput& in) {
   Plan plan;
   plan.mode = "none";
   const Vec2 robot = in.T_O_B.translation();
-  const map::OccupancyGrid* costmap = &costmap_->occupancy();
-  if (spots_.active()) {
-    blocked_ = *costmap;
-    spots_.paint(blocked_, robot);
-    costmap = &blocked_;
-  }
-  const map::OccupancyGrid& occ = *costmap;
+  const map::OccupancyGrid& occ = spots_.applyTo(costmap_->occupancy(), robot);
 
   // The controller stopped near the last target (at a cut plan's end, or blocked): going there did not clear it.
   if (target_) {

@@ -100,8 +100,7 @@ class FrontierPlanner : public ExplorationPlanner {
 
   Params params_;
   std::unique_ptr<GlobalCostmap> costmap_;
-  map::OccupancyGrid clear_;    // the costmap kept clear of obstacles (keepClearOfObstacles)
-  map::OccupancyGrid blocked_;  // the costmap with the blocked spots painted in, while there are any
+  map::OccupancyGrid clear_;  // the costmap kept clear of obstacles (keepClearOfObstacles)
   CornerRecovery recovery_;
   BlockedSpots spots_;
   GridSearch search_;

@@ -32,7 +32,6 @@ void GemCostmapPlanner::clear() {
   spots_.clear();
   costmap_.reset();
   clear_ = {};
-  blocked_ = {};
   times_ = {};
 }
 
@@ -46,18 +45,13 @@ Plan GemCostmapPlanner::step(const PlannerInput& in) {
   const Timer t;
   const Vec2 robot = in.T_O_B.translation();
   spots_.update(in.frame, in.last_control, in.map ? &in.map->occupancy() : nullptr);
-  const map::OccupancyGrid* map = &costmap_->occupancy();
-  if (spots_.active()) {
-    blocked_ = *map;
-    spots_.paint(blocked_, robot);
-    map = &blocked_;
-  }
+  const map::OccupancyGrid& map = spots_.applyTo(costmap_->occupancy(), robot);
   const map::OccupancyGrid* clear = nullptr;
   if (params_.clearance_cells > 0) {
-    keepClearOfObstacles(*map, params_.clearance_cells, clear_);
+    keepClearOfObstacles(map, params_.clearance_cells, clear_);
     clear = &clear_;
   }
-  Plan plan = planOn(search_, *map, clear, robot, in.goal_O, params_.start_radius_m, params_.goal_radius_m);
+  Plan plan = planOn(search_, map, clear, robot, in.goal_O, params_.start_radius_m, params_.goal_radius_m);
   recovery_.apply(in, plan.waypoints_O);
   spots_.remember(plan.waypoints_O);
   times_.plan_ms = t.elapsedMs();

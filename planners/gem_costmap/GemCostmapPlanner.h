@@ -72,8 +72,7 @@ class GemCostmapPlanner : public ExplorationPlanner {
  private:
   Params params_;
   std::unique_ptr<GlobalCostmap> costmap_;  // made on the first step, from the shared local map's parameters
-  map::OccupancyGrid clear_;    // the costmap kept clear of obstacles by clearance_cells (buffers reused)
-  map::OccupancyGrid blocked_;  // the costmap with the blocked spots painted in, while there are any
+  map::OccupancyGrid clear_;  // the costmap kept clear of obstacles by clearance_cells (buffers reused)
   CornerRecovery recovery_;
   BlockedSpots spots_;
   GridSearch search_;

@@ -243,6 +243,7 @@ TEST(BaselinePlanners, BlockedSpotsBlockWhereTheControllerStoppedThePlan) {
   following.status = ControlFeedback::Status::Following;
   spots.update(1, following, &local);
   EXPECT_FALSE(spots.active());
+  EXPECT_EQ(&spots.applyTo(known, robot), &known);  // nothing to paint: the grid itself
 
   ControlFeedback stopped;
   stopped.status = ControlFeedback::Status::Reached;
@@ -269,6 +270,12 @@ TEST(BaselinePlanners, BlockedSpotsBlockWhereTheControllerStoppedThePlan) {
       blocked += taken;
     }
   EXPECT_GT(blocked, 20);
+  // applyTo: a painted copy, the grid itself untouched.
+  const hitmap::map::OccupancyGrid& applied = spots.applyTo(known, robot);
+  EXPECT_NE(&applied, &known);
+  EXPECT_EQ(applied.free, painted.free);
+  EXPECT_EQ(applied.classes, painted.classes);
+  EXPECT_TRUE(known.isFree(center, hitmap::map::FreeMask::Strict));
   EXPECT_TRUE(painted.isFree(Vec2(1.0, 2.0), hitmap::map::FreeMask::Strict));  // cautious-free cells stay
 
   // Still not seen: kept until hold_frames pass (frame 2 + 5).
