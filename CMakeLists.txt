@@ -61,6 +61,7 @@ hitmap_add_module(state_spaces DIR state_spaces DEPS common io map frontier road
 hitmap_add_module(planners DIR planners DEPS common io map frontier roadmap topology hitmap state_spaces)
 hitmap_add_module(navigation DIR experiments/navigation
                   DEPS common io world sim map frontier roadmap topology hitmap state_spaces planners)
+hitmap_add_module(bench DIR experiments/bench DEPS common io world navigation planners PRIVATE_LIBS yaml-cpp)
 
 # --- Executables, tests, benchmarks ---------------------------------------------------------------------
 add_subdirectory(experiments)

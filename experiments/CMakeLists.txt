@@ -2,7 +2,7 @@
 file(GLOB cli_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp")
 add_executable(hitmap_cli ${cli_sources})
 set_target_properties(hitmap_cli PROPERTIES OUTPUT_NAME hitmap RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
-target_link_libraries(hitmap_cli PRIVATE hitmap::world hitmap::sim hitmap::state_spaces hitmap::navigation hitmap::io nlohmann_json::nlohmann_json hitmap_ext_octomap)
+target_link_libraries(hitmap_cli PRIVATE hitmap::world hitmap::sim hitmap::state_spaces hitmap::navigation hitmap::bench hitmap::io nlohmann_json::nlohmann_json hitmap_ext_octomap)
 target_compile_options(hitmap_cli PRIVATE ${HITMAP_WARNING_FLAGS})
 install(TARGETS hitmap_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

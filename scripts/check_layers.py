@@ -2,7 +2,8 @@
 """Refuses #include lines that cross the module layering of cmake/layers.txt (DESIGN.md section 2).
 
 A file in module M may include "hitmap/X/..." only when X is M or is listed as allowed for M. The
-modules' folders are src/<module>/ and, at the top level, state_spaces/, planners/ and experiments/navigation/. Exit 1 with one
+modules' folders are src/<module>/ and, at the top level, state_spaces/, planners/, experiments/navigation/ and
+experiments/bench/. Exit 1 with one
 line per violation (file:line: what), 0 when clean.
 """
 import pathlib
@@ -20,6 +21,7 @@ def main(root: pathlib.Path) -> int:
     folders["state_spaces"] = root / "state_spaces"
     folders["planners"] = root / "planners"
     folders["navigation"] = root / "experiments" / "navigation"
+    folders["bench"] = root / "experiments" / "bench"
 
     include = re.compile(r'^\s*#\s*include\s*[<"]hitmap/([a-z_]+)/')
     problems = []

@@ -37,15 +37,22 @@ find_package(Boost REQUIRED COMPONENTS graph)
 hitmap_add_tests(state_spaces hitmap::state_spaces hitmap::sim Boost::graph)
 hitmap_add_tests(planners hitmap::planners hitmap::sim)
 hitmap_add_tests(navigation hitmap::navigation)
+hitmap_add_tests(bench hitmap::bench)
 # Label `conformance`: long, not in the default suite (scripts/test.sh leaves it out; scripts/conformance.sh runs it).
 hitmap_add_tests(conformance hitmap::navigation)
 hitmap_add_tests(cli hitmap::common nlohmann_json::nlohmann_json hitmap_ext_pcl hitmap_ext_octomap)
 # Tests that run the hitmap binary need it built first.
-foreach(t CliTest SnapshotTest MappingBenchTest ConfigTest QueryBenchTest NavigateTest)
+foreach(t CliTest SnapshotTest MappingBenchTest ConfigTest QueryBenchTest NavigateTest BenchCommandTest)
   if(TARGET ${t})
     add_dependencies(${t} hitmap_cli)
   endif()
 endforeach()
+
+# The plotting scripts (scripts/plots.py) on a synthetic database. Debian's python (DESIGN 7): the interpreter CMake
+# finds may be a pyenv build without matplotlib.
+add_test(NAME plots COMMAND /usr/bin/python3 -m unittest discover -s "${CMAKE_CURRENT_SOURCE_DIR}/scripts"
+         WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}")
+set_tests_properties(plots PROPERTIES LABELS scripts TIMEOUT 120)
 
 # Source layering: no #include crosses cmake/layers.txt.
 find_package(Python3 COMPONENTS Interpreter REQUIRED)

@@ -57,5 +57,6 @@ int snapshotCommand(const std::vector<std::string>& args);
 int mappingBenchCommand(const std::vector<std::string>& args);
 int queryBenchCommand(const std::vector<std::string>& args);
 int navigateCommand(const std::vector<std::string>& args);
+int benchCommand(const std::vector<std::string>& args);
 
 }  // namespace hitmap::cli

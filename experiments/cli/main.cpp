@@ -23,6 +23,8 @@ const char* kUsage =
     "  navigate --world WORLD [--start X,Y[,YAW] --goal X,Y] [--planner NAME] [--config FILE] [--set k=v]...\n"
     "           [--seed N] [--max-frames N] --out DIR\n"
     "                                          one episode: summary.json, frames.csv, map.png, run.log (JSON)\n"
+    "  bench EXPERIMENT.yaml --out DIR [--jobs N] [--shard K/N] [--db FILE.db]\n"
+    "                                          a matrix of navigate runs: per-run folders, OMPL logs (JSON)\n"
     "  snapshot --world WORLD --pose X,Y,YAW [--config FILE] [--set k=v]... --out DIR\n"
     "                                          one sensing, the local map layers as PNG and JSON\n"
     "WORLD is a file (.world/.sdf, .yaml, .map, .pcd, .bt) or scene:NAME, optionally followed by\n"
@@ -35,7 +37,8 @@ int main(int argc, char** argv) {
   const std::map<std::string, Command> commands = {{"world", &worldCommand}, {"snapshot", &snapshotCommand},
                                                      {"mapping-bench", &mappingBenchCommand},
                                                      {"query-bench", &queryBenchCommand},
-                                                     {"navigate", &navigateCommand}};
+                                                     {"navigate", &navigateCommand},
+                                                     {"bench", &benchCommand}};
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "--help" || args[0] == "-h") {
     std::cout << kUsage;

@@ -1,11 +1,7 @@
 #include "hitmap/navigation/RunRecorder.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <iomanip>
 #include <limits>
@@ -13,6 +9,7 @@
 
 #include "hitmap/common/Statistics.h"
 #include "hitmap/io/AtomicFile.h"
+#include "hitmap/navigation/BenchmarkLog.h"
 
 namespace hitmap::navigation {
 
@@ -179,87 +176,41 @@ std::string framesCsv(const std::vector<FrameRecord>& frames) {
   return o.str();
 }
 
-std::string benchmarkLog(const RunInfo& info, const nlohmann::json& s, const std::vector<FrameRecord>& frames) {
-  static const char* kTerminations[] = {"goal", "collision", "timeout", "stuck", "gave_up", "error"};
-  int termination = 0;
-  for (int i = 0; i < 6; ++i)
-    if (info.termination == kTerminations[i]) termination = i;
-  char host[256] = "unknown";
-  if (::gethostname(host, sizeof(host) - 1) != 0) std::snprintf(host, sizeof(host), "unknown");
-  const std::time_t now = std::time(nullptr);
-  char date[64] = "";
-  std::strftime(date, sizeof(date), "%Y-%m-%d %H:%M:%S", std::localtime(&now));
-  auto field = [](const nlohmann::json& v) -> std::string {
-    if (v.is_null()) return "";
-    if (v.is_boolean()) return v.get<bool>() ? "1" : "0";
-    if (v.is_number_float()) return text(v.get<double>());
-    return v.dump();
-  };
+std::string benchmarkLog(const RunInfo& info, const nlohmann::json& summary, const std::vector<FrameRecord>& frames) {
+  LogExperiment e;
+  e.name = "navigate_" + info.world;
+  e.properties = {{"world TEXT", info.world},
+                  {"profile TEXT", info.profile},
+                  {"frame_period_s REAL", text(info.frame_period_s)},
+                  {"max_frames INTEGER", std::to_string(info.max_frames)}};
+  std::ostringstream setup;
+  setup << "hitmap navigate: one episode\nworld = " << info.world << "\nplanner = " << info.planner
+        << "\nstart = " << info.start_W.x << "," << info.start_W.y << "," << info.start_W.yaw << "\ngoal = "
+        << info.goal_W.x() << "," << info.goal_W.y() << "\n";
+  e.setup = setup.str();
+  e.seed = std::to_string(info.seed);
+  e.time_limit_s = info.max_frames * info.frame_period_s;  // simulated
+  e.total_time_s = info.wall_time_s;
+  e.planners.push_back(benchmarkBlock(info, summary, frames));
+  return formatBenchmarkLog(e);
+}
 
-  std::ostringstream o;
-  o << "HiTMap version 0.1.0\n";  // OMPL 1.5.2 would write an empty version (DESIGN 7)
-  o << "Experiment " << oneWord("navigate_" + info.world) << "\n";
-  o << "4 experiment properties\n";
-  o << "world TEXT = " << oneWord(info.world) << "\n";
-  o << "profile TEXT = " << oneWord(info.profile) << "\n";
-  o << "frame_period_s REAL = " << text(info.frame_period_s) << "\n";
-  o << "max_frames INTEGER = " << info.max_frames << "\n";
-  o << "Running on " << oneWord(host) << "\n";
-  o << "Starting at " << date << "\n";
-  o << "<<<|\nhitmap navigate: one episode\nworld = " << info.world << "\nplanner = " << info.planner
-    << "\nstart = " << info.start_W.x << "," << info.start_W.y << "," << info.start_W.yaw << "\ngoal = "
-    << info.goal_W.x() << "," << info.goal_W.y() << "\n|>>>\n";
-  o << "<<<|\n|>>>\n";
-  o << info.seed << " is the random seed\n";
-  o << text(info.max_frames * info.frame_period_s) << " seconds per run\n";  // simulated time limit
-  o << "0 MB per run\n";
-  o << "1 runs per planner\n";
-  o << text(info.wall_time_s) << " seconds spent to collect the data\n";
-  o << "1 enum types\n";
-  o << "termination";
-  for (const char* t : kTerminations) o << '|' << t;
-  o << "\n1 planners\n";
-  o << "exploration_" << oneWord(info.planner) << "\n";
-  std::vector<std::pair<std::string, std::string>> settings;
-  const nlohmann::json flat = info.planner_config.flatten();  // items() must not outlive it
-  for (const auto& item : flat.items())
-    settings.emplace_back(item.key().substr(1), field(item.value()));
-  std::sort(settings.begin(), settings.end());
-  o << settings.size() << " common properties\n";
-  for (const auto& [k, v] : settings) o << k << " = " << v << "\n";
-
-  // (name with type, value): the summary's numbers.
-  std::vector<std::pair<std::string, std::string>> run = {
-      {"time REAL", text(info.wall_time_s)},
-      {"solved BOOLEAN", info.termination == "goal" ? "1" : "0"},
-      {"termination ENUM", std::to_string(termination)},
-  };
-  for (const char* key : {"frames", "collisions", "loops_detected", "loops_accepted", "loops_rejected",
-                          "map_bytes_peak", "map_bytes_final", "active_bytes_peak", "reversals", "vertices",
-                          "submaps"}) {
-    std::string name = key;
-    std::replace(name.begin(), name.end(), '_', ' ');
-    run.emplace_back(name + " INTEGER", field(s.at(key)));
+LogPlanner benchmarkBlock(const RunInfo& info, const nlohmann::json& summary, const std::vector<FrameRecord>& frames) {
+  LogPlanner p;
+  p.name = "exploration_" + info.planner;
+  p.settings = plannerSettings(info.planner_config);
+  p.progress_names = progressNames();
+  LogRun run;
+  run.columns = runColumns(summary);
+  for (const auto& f : frames) {
+    auto has = [&](const char* event) { return f.events.find(event) != std::string::npos ? "1" : "0"; };
+    run.progress.push_back({text(f.sim_time_s), text(f.total_ms, 6), std::to_string(f.totalBytes()),
+                            std::to_string(f.bytes.active()), std::to_string(f.vertices), std::to_string(f.submaps),
+                            std::to_string(f.frontier_clusters), has("correction"), has("loop_accepted"),
+                            has("loop_rejected")});
   }
-  for (const char* key : {"sim_time_s", "path_length_m", "optimal_length_m", "final_distance_m", "frame_ms_p50",
-                          "frame_ms_p95", "frame_ms_max", "real_time_factor"}) {
-    std::string name = key;
-    std::replace(name.begin(), name.end(), '_', ' ');
-    run.emplace_back(name + " REAL", field(s.at(key)));
-  }
-  o << run.size() << " properties for each run\n";
-  for (const auto& [name, v] : run) o << name << "\n";
-  o << "1 runs\n";
-  for (const auto& [name, v] : run) o << v << "; ";
-  o << "\n";
-  o << "6 progress properties for each run\n";
-  o << "time REAL\nframe ms REAL\nmap bytes INTEGER\nactive bytes INTEGER\nvertices INTEGER\nsubmaps INTEGER\n";
-  o << "1 runs\n";
-  for (const auto& f : frames)
-    o << text(f.sim_time_s) << ',' << text(f.total_ms, 6) << ',' << f.totalBytes() << ',' << f.bytes.active() << ','
-      << f.vertices << ',' << f.submaps << ",;";
-  o << "\n.\n";
-  return o.str();
+  p.runs.push_back(std::move(run));
+  return p;
 }
 
 void writeRunFiles(const std::string& dir, const RunInfo& info, const nlohmann::json& summary,

@@ -9,6 +9,7 @@
 #include "hitmap/common/Pose2.h"
 #include "hitmap/common/Timer.h"
 #include "hitmap/hitmap/HiTMap.h"
+#include "hitmap/navigation/BenchmarkLog.h"
 #include "hitmap/navigation/NavigationAgent.h"
 #include "hitmap/planners/ExplorationPlanner.h"
 #include "hitmap/sim/Episode.h"
@@ -97,11 +98,13 @@ nlohmann::json runSummary(const RunInfo& info, const std::vector<FrameRecord>& f
 // The CSV columns (header row first, then one row per frame; numbers at full precision, '' for unknown).
 std::string framesCsv(const std::vector<FrameRecord>& frames);
 
-// The run as an OMPL benchmark log with one experiment, one planner ("exploration_<planner>", its parameters as
-// common properties), one run: time REAL (wall seconds), solved BOOLEAN, termination ENUM and the summary's
-// numbers as run properties; per-frame progress (time = simulated seconds) of frame ms, map bytes, active
-// bytes, vertices and submaps. ompl_benchmark_statistics run.log -d x.db reads it.
+// The run as an OMPL benchmark log with one experiment and one planner block (benchmarkBlock).
+// ompl_benchmark_statistics run.log -d x.db reads it; `hitmap bench` merges the blocks of many runs.
 std::string benchmarkLog(const RunInfo& info, const nlohmann::json& summary, const std::vector<FrameRecord>& frames);
+
+// The run as a planner block: "exploration_<planner>", its parameters as common properties, one run with
+// runColumns(summary) and one progress row per frame (progressNames(); time = simulated seconds).
+LogPlanner benchmarkBlock(const RunInfo& info, const nlohmann::json& summary, const std::vector<FrameRecord>& frames);
 
 // Writes summary.json, frames.csv and run.log into dir, each atomically (temp file, then rename).
 void writeRunFiles(const std::string& dir, const RunInfo& info, const nlohmann::json& summary,

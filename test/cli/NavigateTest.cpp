@@ -233,11 +233,14 @@ TEST(Navigate, RunLogIsAnOmplBenchmarkLogOfTheRun) {
   EXPECT_NEAR(std::stod(run_values["optimal length m REAL"]), s["optimal_length_m"].get<double>(), 1e-9);
   EXPECT_NEAR(std::stod(run_values["time REAL"]), s["wall_time_s"].get<double>(), 1e-9);
   // One progress sample per frame, then the planner's terminator.
-  ASSERT_EQ(lines[i + 2], "6 progress properties for each run");
+  EXPECT_EQ(std::stoi(run_values["seed INTEGER"]), 1);
+  EXPECT_EQ(run_values["error TEXT"], "");  // no error
+  ASSERT_EQ(lines[i + 2], "10 progress properties for each run");
   EXPECT_EQ(lines[i + 3], "time REAL");
-  EXPECT_EQ(lines[i + 9], "1 runs");
-  EXPECT_EQ(static_cast<int>(split(lines[i + 10], ';').size()) - 1, s["frames"].get<int>());
-  EXPECT_EQ(lines[i + 11], ".");
+  EXPECT_EQ(lines[i + 9], "frontier clusters INTEGER");
+  EXPECT_EQ(lines[i + 13], "1 runs");
+  EXPECT_EQ(static_cast<int>(split(lines[i + 14], ';').size()) - 1, s["frames"].get<int>());
+  EXPECT_EQ(lines[i + 15], ".");
   // The reader itself, when installed (it writes an SQLite database).
   if (std::filesystem::exists("/usr/bin/ompl_benchmark_statistics")) {
     const auto db = run.dir / "run.db";
