@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "hitmap/common/Error.h"
+#include "hitmap/common/Timer.h"
 #include "hitmap/planners/common/GridSearch.h"
 #include "hitmap/planners/common/PathGeometry.h"
 
@@ -22,9 +23,19 @@ std::vector<Vec2> remainingPath(const std::vector<Vec2>& path, const Vec2& robot
   rest.insert(rest.end(), path.begin() + static_cast<std::ptrdiff_t>(std::min(seg + 1, path.size() - 1)), path.end());
   return rest;
 }
+
+ObstacleMemory::Params wallParams(const HiTMapPlanner::Params& p) {
+  ObstacleMemory::Params w;
+  w.cell_m = p.known_walls_cell_m;
+  w.min_fraction = p.known_walls_min_fraction;
+  return w;
+}
 }  // namespace
 
-HiTMapPlanner::HiTMapPlanner(const Params& p) : params_(p) {
+HiTMapPlanner::HiTMapPlanner(const Params& p)
+    : params_(p), known_walls_(p.goal_distance == "known_walls"), walls_(wallParams(p)) {
+  if (p.goal_distance != "euclidean" && p.goal_distance != "known_walls")
+    throw Error("HiTMapPlanner: goal_distance must be euclidean or known_walls, got '" + p.goal_distance + "'");
   if (!(p.w_d >= 0.0) || !(p.w_l >= 0.0) || !std::isfinite(p.w_d) || !std::isfinite(p.w_l) || p.w_d + p.w_l <= 0.0)
     throw Error("HiTMapPlanner: w_d and w_l must be finite, >= 0 and not both 0");
   if (!(p.goal_radius_m > 0.0) || !(p.start_radius_m > 0.0))
@@ -49,12 +60,23 @@ void bindParams(io::ParamTable& t, const std::string& prefix, HiTMapPlanner::Par
   HITMAP_PARAM(t, prefix, p, arrive_radius_m, "the chosen frontier is given up once the robot is this near it");
   HITMAP_PARAM(t, prefix, p, stall_frames, "... or once the robot stayed within 0.3 m this many frames driving to it");
   HITMAP_PARAM(t, prefix, p, hold_frames, "frames the last path is kept when its frontier drops out of the graph");
+  t.addChoice(io::ParamTable::join(prefix, "goal_distance"), &p.goal_distance, {"euclidean", "known_walls"},
+              "dist(frontier, goal): straight line (paper) or around the walls seen so far");
+  HITMAP_PARAM(t, prefix, p, known_walls_cell_m, "known_walls: coarse cell of the seen-walls memory");
+  HITMAP_PARAM(t, prefix, p, known_walls_min_fraction,
+               "known_walls: a coarse cell is blocked when seen obstacle cells span this fraction of its side");
 }
 
 Plan HiTMapPlanner::step(const PlannerInput& in) {
   Plan plan;
   plan.mode = "none";
   if (in.map == nullptr) throw Error("HiTMapPlanner: no map");
+  times_ = PlannerTimes();
+  if (known_walls_) {
+    const Timer t;
+    walls_.update(in.map->occupancy());
+    times_.map_ms = t.elapsedMs();
+  }
   // Give up the frontier the robot cannot get to (see Params::blocked_frames).
   using Control = ControlFeedback::Status;
   blocked_ = in.last_control.status == Control::Blocked ? blocked_ + 1 : 0;
@@ -144,9 +166,9 @@ Plan HiTMapPlanner::step(const PlannerInput& in) {
   }
 
   // Explore: the frontier utility.
-  int chosen = -1;
+  candidates_.clear();
+  candidate_points_.clear();
   bool current_found = false;
-  best = std::numeric_limits<double>::infinity();
   for (std::size_t n = 0; n < nodes.size(); ++n) {
     if (!reach[n] || !nodes[n].frontier || is_start[n]) continue;
     const Vec2& f = nodes[n].position_O;
@@ -154,10 +176,21 @@ Plan HiTMapPlanner::step(const PlannerInput& in) {
     const bool current = last_frontier_ && (*last_frontier_ - f).norm() <= kSameNodeM;
     if ((!current && (f - robot).norm() < params_.min_frontier_distance_m) || givenUp(f)) continue;
     current_found = current_found || current;
-    const double u = params_.w_d * (f - in.goal_O).norm() + (last_frontier_ ? params_.w_l * (*last_frontier_ - f).norm() : 0.0);
+    candidates_.push_back(static_cast<std::uint32_t>(n));
+    candidate_points_.push_back(f);
+  }
+  goal_distances_.assign(candidate_points_.size(), std::numeric_limits<double>::infinity());
+  if (known_walls_) walls_.goalDistances(in.goal_O, candidate_points_, goal_distances_);
+  if (std::none_of(goal_distances_.begin(), goal_distances_.end(), [](double d) { return std::isfinite(d); }))
+    for (std::size_t i = 0; i < candidate_points_.size(); ++i) goal_distances_[i] = (candidate_points_[i] - in.goal_O).norm();
+  int chosen = -1;
+  best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < candidates_.size(); ++i) {
+    const Vec2& f = candidate_points_[i];
+    const double u = params_.w_d * goal_distances_[i] + (last_frontier_ ? params_.w_l * (*last_frontier_ - f).norm() : 0.0);
     if (u < best) {
       best = u;
-      chosen = static_cast<int>(n);
+      chosen = static_cast<int>(candidates_[i]);
     }
   }
   // The frontier being driven to dropped out of the graph (an edge through a narrow door flickers as the cells at its

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -7,6 +9,7 @@
 #include "hitmap/io/ParamTable.h"
 #include "hitmap/planners/ExplorationPlanner.h"
 #include "hitmap/planners/common/MotionWatch.h"
+#include "hitmap/planners/hitmap/ObstacleMemory.h"
 
 namespace hitmap::planners {
 
@@ -24,6 +27,10 @@ namespace hitmap::planners {
 // frontier the robot cannot clear; here it is given up (Params: arrived, blocked, stalled, or cut at hidden space),
 // and a frontier that drops out of the graph for a few frames is still driven to (hold_frames). Without these the
 // robot shuttles between frontiers in the bug trap and at the rooms' doors (issue 5 notes).
+// dist(F, goal) is the paper's Euclidean distance (goal_distance = "euclidean") or, with "known_walls", the length
+// of the shortest path from the goal to F around the walls seen so far, unknown space counting as free
+// (ObstacleMemory: a coarse grid of seen obstacles in the odometry frame; issue 5). Where no such path exists
+// for any candidate (the seen walls enclose the goal), the Euclidean distance ranks them.
 class HiTMapPlanner : public ExplorationPlanner {
  public:
   struct Params {
@@ -51,6 +58,10 @@ class HiTMapPlanner : public ExplorationPlanner {
     // When the chosen frontier drops out of the reachable graph, the last path is kept for up to hold_frames frames
     // (the controller still checks every arc on the local map).
     int hold_frames = 10;
+    // dist(F, goal): "euclidean" (paper) or "known_walls" (around the walls seen so far, ObstacleMemory).
+    std::string goal_distance = "euclidean";
+    double known_walls_cell_m = 0.3;        // ObstacleMemory's coarse cell
+    double known_walls_min_fraction = 0.5;  // ... of its side a line of obstacle cells must cover to block it
   };
 
   explicit HiTMapPlanner(const Params& params);
@@ -66,8 +77,12 @@ class HiTMapPlanner : public ExplorationPlanner {
     backtrace_watch_ = MotionWatch();
     backtracing_ = false;
     backtrace_pause_ = 0;
+    walls_.clear();
   }
+  std::size_t memoryBytes() const override { return known_walls_ ? walls_.memoryBytes() : 0; }
+  PlannerTimes lastTimes() const override { return times_; }
   const std::vector<Vec2>& givenUp() const { return given_up_; }
+  const ObstacleMemory& knownWalls() const { return walls_; }
 
  private:
   Params params_;
@@ -80,6 +95,12 @@ class HiTMapPlanner : public ExplorationPlanner {
   MotionWatch backtrace_watch_;  // stalls while backtracing
   bool backtracing_ = false;     // the last plan was a backtrace
   int backtrace_pause_ = 0;      // frames left without backtrace after a stall
+  bool known_walls_ = false;     // goal_distance == "known_walls"
+  ObstacleMemory walls_;
+  PlannerTimes times_;
+  std::vector<std::uint32_t> candidates_;  // scratch: this frame's frontier candidates
+  std::vector<Vec2> candidate_points_;
+  std::vector<double> goal_distances_;
 };
 
 void bindParams(io::ParamTable& table, const std::string& prefix, HiTMapPlanner::Params& p);

@@ -1,0 +1,201 @@
+// HiTMapPlanner's goal distance (issue 5): ObstacleMemory's known_walls distance on hand-made local maps - a wall
+// between goal and point (the hand-computed 8-connected detour), open space (the Euclidean distance within a
+// coarse cell's diagonal), a wall seen clear again, a goal walled in, and the search kept between calls against a
+// fresh one - and the hitmap.goal_distance option (parsing, bad values naming the key).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "hitmap/common/Error.h"
+#include "hitmap/io/ParamTable.h"
+#include "hitmap/planners/hitmap/HiTMapPlanner.h"
+#include "hitmap/planners/hitmap/ObstacleMemory.h"
+#include "support/OccupancyMaps.h"
+
+using hitmap::Vec2;
+using hitmap::map::CellClass;
+using hitmap::planners::HiTMapPlanner;
+using hitmap::planners::ObstacleMemory;
+
+namespace {
+
+constexpr double kCell = 0.3;  // ObstacleMemory's default; the local maps are 6 x 6 m at 0.1 m from (0, 0)
+
+// A coarse cell's centre.
+Vec2 centre(int cx, int cy) { return Vec2((cx + 0.5) * kCell, (cy + 0.5) * kCell); }
+
+double distance(ObstacleMemory& memory, const Vec2& goal, const Vec2& point) {
+  std::vector<double> d;
+  memory.goalDistances(goal, {point}, d);
+  return d.at(0);
+}
+
+// A wall 0.2 m thick at x 2.9-3.1 m from the bottom wall (row y 0-0.1 m, closing the way below) up to y = 3 m.
+CellClass wallClass(int gx, int gy) {
+  return ((gx == 29 || gx == 30) && gy <= 29) || gy == 0 ? CellClass::NonTraversable : CellClass::Traversable;
+}
+
+}  // namespace
+
+TEST(ObstacleMemory, WallBetweenGoalAndPointGivesTheDetour) {
+  ObstacleMemory memory({});
+  memory.update(hitmap::test::makeMap(60, 0.1, hitmap::Vec2i(0, 0), wallClass));
+  // Coarse columns 9 and 10 (x 2.7-3.3 m) hold the wall's two fine columns, rows 0-9 (y 0-3 m); row 0 everywhere.
+  EXPECT_TRUE(memory.isBlocked(centre(9, 5)));
+  EXPECT_TRUE(memory.isBlocked(centre(10, 9)));
+  EXPECT_FALSE(memory.isBlocked(centre(9, 10)));
+  EXPECT_FALSE(memory.isBlocked(centre(8, 5)));
+  EXPECT_FALSE(memory.isBlocked(centre(11, 5)));
+  EXPECT_TRUE(memory.isBlocked(centre(3, 0)));
+  // Goal at coarse cell (5, 5), point at (15, 5): up to (8, 10) (3 diagonal, 2 straight steps), along row 10 over
+  // the wall to (11, 10) (3 steps; a diagonal may not cut the blocked cells' corners), down to (15, 5) (4
+  // diagonal, 1 straight): 7 sqrt(2) + 6 cells.
+  const double expected = (7.0 * std::sqrt(2.0) + 6.0) * kCell;
+  const double d = distance(memory, centre(5, 5), centre(15, 5));
+  EXPECT_NEAR(d, expected, 1e-4);
+  // Against the true geometry: no shorter than the taut string over the wall's end at (3, 3), no longer than it
+  // plus the 8-connected excess (8.3%) and two cells of hugging the blocked cells.
+  const double taut = (Vec2(3.0, 3.0) - centre(5, 5)).norm() + (Vec2(3.0, 3.0) - centre(15, 5)).norm();
+  EXPECT_GE(d, taut);
+  EXPECT_LE(d, 1.083 * taut + 2 * kCell);
+  // Off the cell centres: the offsets to the centres are added.
+  const Vec2 goal(1.6, 1.7), point(4.7, 1.55);
+  EXPECT_NEAR(distance(memory, goal, point),
+              expected + (goal - centre(5, 5)).norm() + (point - centre(15, 5)).norm(), 1e-4);
+  // A point on the wall itself (a blocked cell) is reached, as the path's end.
+  EXPECT_NEAR(distance(memory, centre(5, 5), centre(9, 5)), 4.0 * kCell, 1e-4);
+}
+
+TEST(ObstacleMemory, OpenSpaceGivesTheEuclideanDistanceWithinACellDiagonal) {
+  ObstacleMemory memory({});
+  memory.update(hitmap::test::makeMap(60, 0.1, hitmap::Vec2i(0, 0), [](int, int) { return CellClass::Traversable; }));
+  EXPECT_EQ(memory.blockedCount(), 0u);
+  const Vec2 goal = centre(3, 3);
+  const double diagonal = std::sqrt(2.0) * kCell;
+  // Straight and diagonal lines are exact; other directions within the 8-connected excess (< a diagonal here).
+  EXPECT_NEAR(distance(memory, goal, centre(15, 3)), 12 * kCell, 1e-4);
+  EXPECT_NEAR(distance(memory, goal, centre(13, 13)), 10 * std::sqrt(2.0) * kCell, 1e-4);
+  std::vector<Vec2> points;
+  for (int cx = 0; cx < 20; cx += 3)
+    for (int cy = 0; cy < 20; cy += 4) points.push_back(centre(cx, cy));
+  points.push_back(Vec2(5.9, 0.05));  // off centre
+  points.push_back(Vec2(-2.0, 7.0));  // outside every map, in the box's margin (6.7 m away)
+  std::vector<double> d;
+  memory.goalDistances(goal, points, d);
+  ASSERT_EQ(d.size(), points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    SCOPED_TRACE("point " + std::to_string(points[i].x()) + ", " + std::to_string(points[i].y()));
+    const double e = (points[i] - goal).norm();
+    EXPECT_GE(d[i], e - 1e-4);
+    EXPECT_LE(d[i], 1.083 * e + diagonal);
+    if (e <= 4.5) {
+      EXPECT_LE(d[i], e + diagonal);  // an excess of 8.3% of 4.5 m is under a diagonal
+    }
+  }
+}
+
+TEST(ObstacleMemory, AWallSeenClearAgainIsForgotten) {
+  ObstacleMemory memory({});
+  memory.update(hitmap::test::makeMap(60, 0.1, hitmap::Vec2i(0, 0), wallClass));
+  EXPECT_GT(memory.blockedCount(), 0u);
+  const std::size_t bytes = memory.memoryBytes();
+  EXPECT_GT(bytes, memory.blockedCount() * 8);
+  memory.update(hitmap::test::makeMap(60, 0.1, hitmap::Vec2i(0, 0), [](int, int) { return CellClass::Traversable; }));
+  EXPECT_EQ(memory.blockedCount(), 0u);
+  EXPECT_NEAR(distance(memory, centre(5, 5), centre(15, 5)), 10 * kCell, 1e-4);
+  // A window that sees the coarse cells only in part keeps them (the map from (1.05, ...) does not cover column 3
+  // whole); one that sees them whole forgets them.
+  memory.update(hitmap::test::makeMap(60, 0.1, hitmap::Vec2i(0, 0), wallClass));
+  memory.update(hitmap::test::makeMap(60, 0.1, hitmap::Vec2i(31, 0), [](int, int) { return CellClass::Traversable; }));
+  EXPECT_TRUE(memory.isBlocked(centre(9, 5)));   // x < 3.1 m: not in the second window
+  EXPECT_TRUE(memory.isBlocked(centre(10, 5)));  // x 3.0-3.3 m: in part only
+  EXPECT_FALSE(memory.isBlocked(centre(15, 0)));  // whole and clear
+  memory.clear();
+  EXPECT_EQ(memory.blockedCount(), 0u);
+}
+
+TEST(ObstacleMemory, AGoalWalledInIsUnreachable) {
+  // A closed square of wall (x, y in 1.5-4.5 m) around the goal.
+  auto ring = [](int gx, int gy) {
+    const bool on = (gx >= 15 && gx <= 45 && (gy == 15 || gy == 45)) || (gy >= 15 && gy <= 45 && (gx == 15 || gx == 45));
+    return on ? CellClass::NonTraversable : CellClass::Traversable;
+  };
+  ObstacleMemory memory({});
+  memory.update(hitmap::test::makeMap(60, 0.1, hitmap::Vec2i(0, 0), ring));
+  std::vector<double> d;
+  memory.goalDistances(Vec2(3.0, 3.0), {Vec2(0.5, 0.5), Vec2(3.5, 3.5)}, d);
+  EXPECT_TRUE(std::isinf(d[0]));
+  EXPECT_NEAR(d[1], (Vec2(3.5, 3.5) - Vec2(3.0, 3.0)).norm(), 2 * kCell);
+}
+
+TEST(ObstacleMemory, TheKeptSearchAgreesWithAFreshOne) {
+  // Calls with other points (the robot's frontiers move) go on with the last search; the walls changing, the goal
+  // moving or a point outside the box start a new one. Every answer must equal a fresh memory's.
+  auto fresh = [](const Vec2& goal, const std::vector<Vec2>& points, bool wall) {
+    ObstacleMemory m({});
+    m.update(hitmap::test::makeMap(60, 0.1, hitmap::Vec2i(0, 0), wall ? wallClass : [](int, int) { return CellClass::Traversable; }));
+    std::vector<double> d;
+    m.goalDistances(goal, points, d);
+    return d;
+  };
+  ObstacleMemory kept({});
+  kept.update(hitmap::test::makeMap(60, 0.1, hitmap::Vec2i(0, 0), wallClass));
+  const std::vector<std::vector<Vec2>> calls = {
+      {Vec2(4.6, 1.7)}, {Vec2(1.0, 5.0), Vec2(5.5, 0.5)}, {Vec2(3.9, 2.2), Vec2(2.1, 0.4)}, {Vec2(25.0, 2.0)}};
+  std::vector<double> d;
+  for (std::size_t k = 0; k < calls.size(); ++k) {
+    SCOPED_TRACE("call " + std::to_string(k));
+    kept.goalDistances(Vec2(1.6, 1.7), calls[k], d);
+    const auto want = fresh(Vec2(1.6, 1.7), calls[k], true);
+    for (std::size_t i = 0; i < d.size(); ++i) EXPECT_NEAR(d[i], want[i], 1e-4);
+  }
+  kept.goalDistances(Vec2(5.0, 5.0), calls[1], d);  // another goal
+  const auto want = fresh(Vec2(5.0, 5.0), calls[1], true);
+  for (std::size_t i = 0; i < d.size(); ++i) EXPECT_NEAR(d[i], want[i], 1e-4);
+  kept.update(hitmap::test::makeMap(60, 0.1, hitmap::Vec2i(0, 0), [](int, int) { return CellClass::Traversable; }));
+  kept.goalDistances(Vec2(5.0, 5.0), calls[1], d);  // the walls changed
+  const auto open = fresh(Vec2(5.0, 5.0), calls[1], false);
+  for (std::size_t i = 0; i < d.size(); ++i) EXPECT_NEAR(d[i], open[i], 1e-4);
+}
+
+TEST(HiTMapPlannerParams, GoalDistanceParsesAndBadValuesNameTheKey) {
+  HiTMapPlanner::Params p;
+  hitmap::io::ParamTable table;
+  hitmap::planners::bindParams(table, "hitmap", p);
+  EXPECT_EQ(p.goal_distance, "euclidean");  // the paper's
+  table.set("hitmap.goal_distance=known_walls");
+  EXPECT_EQ(p.goal_distance, "known_walls");
+  table.set("hitmap.known_walls_cell_m=0.5");
+  EXPECT_DOUBLE_EQ(p.known_walls_cell_m, 0.5);
+  EXPECT_NO_THROW(HiTMapPlanner{p});
+  try {
+    table.set("hitmap.goal_distance=manhattan");
+    FAIL() << "no error";
+  } catch (const hitmap::Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("hitmap.goal_distance"), std::string::npos) << what;
+    EXPECT_NE(what.find("manhattan"), std::string::npos) << what;
+  }
+  EXPECT_EQ(p.goal_distance, "known_walls");  // a failed set changes nothing
+  // The constructor refuses what the table would not give, naming the field.
+  auto refused = [](HiTMapPlanner::Params q, const std::string& field) {
+    try {
+      HiTMapPlanner planner(q);
+      ADD_FAILURE() << "no error for " << field;
+    } catch (const hitmap::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  HiTMapPlanner::Params bad = p;
+  bad.goal_distance = "straight";
+  refused(bad, "goal_distance");
+  bad = p;
+  bad.known_walls_cell_m = 0.0;
+  refused(bad, "known_walls_cell_m");
+  bad = p;
+  bad.known_walls_min_fraction = 1.5;
+  refused(bad, "known_walls_min_fraction");
+}
