@@ -24,6 +24,11 @@ sim::AgentCommand NavigationAgent::step(const sim::AgentInput& in) {
   pin.time_s = in.time_s;
   pin.T_O_B = in.T_O_B;
   pin.goal_O = in.goal_O;
+  if (params_.goal_follows_corrections && map_->topology().submapCount() > 0) {
+    const Pose2 now = map_->topology().anchorInOdometry(0);
+    if (!first_anchor_O_) first_anchor_O_ = now;
+    pin.goal_O = now * (first_anchor_O_->inverse() * in.goal_O);
+  }
   pin.cloud_S = in.cloud_S;
   pin.T_O_S = in.T_O_S;
   pin.base_z_O = in.base_z_O;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "hitmap/hitmap/HiTMap.h"
@@ -29,6 +30,9 @@ class NavigationAgent : public sim::Agent {
     }();
     planners::PurePursuitController::Params controller;
     double look_around_rps = 0.9;  // turn rate when the planner has nothing
+    // The goal is given in the world, which is submap 0's frame: it moves with submap 0's anchor when a loop
+    // correction moves that anchor in O (off: the goal stays where the drifted odometry put it at the start).
+    bool goal_follows_corrections = true;
   };
 
   NavigationAgent(const Params& params, std::unique_ptr<planners::ExplorationPlanner> planner);
@@ -51,6 +55,7 @@ class NavigationAgent : public sim::Agent {
   double planning_ms_ = 0.0;
   planners::PurePursuitController::Status control_ = planners::PurePursuitController::Status::NoPath;
   planners::ControlFeedback feedback_;
+  std::optional<Pose2> first_anchor_O_;  // submap 0's anchor in O when it was made
 };
 
 }  // namespace hitmap::navigation

@@ -23,6 +23,9 @@ RunConfig runProfile(const std::string& name) {
     m.topology.submap_interval_m = 10.0;
     // The lidar's lowest beam first sees the ground about 0.84 m away (cli Profiles: the same value).
     m.mapper.frontiers.start_search_radius_m = 1.0;
+    // ... and the controller needs ground under and around the robot to move: the blind disc is assumed ground
+    // (obstacles there stand above the lowest beam and are seen; 0.2 m left the robot turning on the spot).
+    m.mapper.footprint_ground_radius_m = 0.7;
     c.episode.lidar = true;
     c.episode.place_recognition = true;
   } else {
@@ -52,6 +55,8 @@ RunConfigBinding::RunConfigBinding(io::ParamTable& t, RunConfig& c) : sensor_(c.
   HITMAP_PARAM(t, ctl, pc, blocked_turn_rps, "least turn rate when blocked");
   HITMAP_PARAM(t, ctl, pc, cautious, "false: the strict mask everywhere (no cut at unknown space)");
   HITMAP_PARAM(t, ctl, c.agent, look_around_rps, "turn rate when the planner has no plan (NavigationAgent)");
+  HITMAP_PARAM(t, ctl, c.agent, goal_follows_corrections,
+               "the goal moves with submap 0's anchor when loop corrections move it (NavigationAgent)");
   auto& e = c.episode;
   const std::string ep = "episode";
   HITMAP_PARAM(t, ep, e, frame_period_s, "simulated time between frames");

@@ -27,6 +27,7 @@ void bindParams(io::ParamTable& table, const std::string& prefix, HiTMap::Params
   topology::bindParams(table, io::ParamTable::join(prefix, "local_area"), p.local_area);
   topology::bindParams(table, io::ParamTable::join(prefix, "loops"), p.loops);
   HITMAP_PARAM(table, prefix, p, correct_on_loop, "solve the pose graph after each loop candidate");
+  HITMAP_PARAM(table, prefix, p, check_loops, "the connectivity check of loop candidates (false: accept every candidate)");
 }
 
 }  // namespace hitmap

@@ -55,9 +55,9 @@ const HiTMapFrame& HiTMap::update(const pcl::PointCloud<pcl::PointXYZ>& cloud_S,
     record.from = candidate->submap_id;
     record.to = frame_.submap_id;
     record.frame = frame_.frame;
-    record.accepted = check.accepted;
+    record.accepted = check.accepted || !params_.check_loops;
     record.connections = check.connections;
-    record.reason = check.reason;
+    record.reason = check.accepted || params_.check_loops ? check.reason : "not checked (" + check.reason + ")";
     topology_.addLoop(record, T_Mi_Mc, check.links);
     frame_.loop = record;
     frame_.loop_ms = stage.elapsedMs();

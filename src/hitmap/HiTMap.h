@@ -68,6 +68,9 @@ class HiTMap {
     topology::LocalArea::Params local_area;
     topology::LoopValidator::Params loops;
     bool correct_on_loop = true;  // solve the pose graph after each loop candidate
+    // The paper's connectivity check of loop candidates; off (an ablation): every candidate is accepted, as a
+    // place recognizer alone would (the check still runs, so its count and reason are recorded).
+    bool check_loops = true;
   };
 
   explicit HiTMap(const Params& params);
