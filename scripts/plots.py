@@ -25,7 +25,7 @@ def main(argv=None):
                     help="plot kind, repeatable (default: all)")
     ap.add_argument("--seed", type=int, help="memory: the run to show (default: the lowest seed)")
     ap.add_argument("--x", help="ablation x / scaling parameter column "
-                                "(default param_hitmap_w_d / param_scene_size)")
+                                "(default param_hitmap_w_d / param_world_size_m)")
     ap.add_argument("--y", help="ablation y parameter column (default param_hitmap_w_l)")
     ap.add_argument("--experiment", help="only runs of this experiment (experiments.experiment)")
     ap.add_argument("--planner", help="only this planner label (e.g. hitmap, gem_costmap)")

@@ -76,13 +76,11 @@ class Reader {
       if (!known.count(kv.first.Scalar()))
         fail(kv.first, "unknown key '" + kv.first.Scalar() + "' in " + where + " (known: " + list + ")");
   }
-  // A path as given, or relative to the experiment file's folder when it does not exist as given.
+  // A relative path is relative to the experiment file's folder, made absolute (a run's command must not depend
+  // on the directory bench was started from: resume compares it). scene: URIs and absolute paths stay as they are.
   std::string resolve(const std::string& path) const {
     if (path.rfind("scene:", 0) == 0 || fs::path(path).is_absolute()) return path;
-    const std::string file_part = path.substr(0, path.find('?'));
-    if (fs::exists(file_part)) return path;
-    const fs::path beside = fs::path(file_).parent_path() / path;
-    return fs::exists(fs::path(file_).parent_path() / file_part) ? beside.string() : path;
+    return fs::absolute(fs::path(file_).parent_path() / path).lexically_normal().string();
   }
   static std::string kind(const YAML::Node& n) {
     if (n.IsSequence()) return "a list";
@@ -187,13 +185,17 @@ Experiment loadExperiment(const std::string& path) {
     if (w.IsScalar()) {
       base.uri = w.Scalar();
     } else if (w.IsMap()) {
-      r.onlyKeys(w, {"world", "name", "start", "goal", "scen", "queries"}, "a world");
+      r.onlyKeys(w, {"world", "name", "start", "goal", "via", "scen", "queries"}, "a world");
       if (!w["world"]) r.fail(w, "a world entry needs 'world' (a file or scene:NAME)");
       base.uri = r.scalar(w["world"], "world");
       if (w["name"]) name = r.scalar(w["name"], "name");
       if (w["start"]) base.start = numbers(r, w["start"], "start", 2, 3);
       if (w["goal"]) base.goal = numbers(r, w["goal"], "goal", 2, 2);
       if (base.start.has_value() != base.goal.has_value()) r.fail(w, "a world entry gives both start and goal or neither");
+      if (w["via"]) {
+        if (!w["via"].IsSequence() || w["via"].size() == 0) r.fail(w["via"], "'via' must be a list of [x, y] points");
+        for (const auto& point : w["via"]) base.via.push_back(numbers(r, point, "via[]", 2, 2));
+      }
       if (w["scen"]) {
         base.scen = r.resolve(r.scalar(w["scen"], "scen"));
         if (!fs::is_regular_file(base.scen)) r.fail(w["scen"], "scenario file '" + w["scen"].Scalar() + "' not found");

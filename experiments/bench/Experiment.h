@@ -20,6 +20,7 @@ namespace hitmap::bench {
 //   worlds:
 //     - scene:bugtrap              # a URI: the world's default start and goal
 //     - {world: scene:rooms?seed=2, name: rooms2, start: [1, 1, 0], goal: [9, 9]}
+//     - {world: scene:campus, via: [[20.5, 2], [20.5, 23.5]]}  # a patrol: the waypoints, then the goal
 //     - {world: maps/maze.map, scen: maps/maze.map.scen, queries: [0, 4]}   # or {first: 0, count: 5}
 //   planners:
 //     - hitmap                     # a registered name or ompl:<Name>
@@ -31,13 +32,13 @@ namespace hitmap::bench {
 // A grid key belongs to the planners whose parameter group it starts with (hitmap.*: the hitmap planner and its
 // labels; ompl_rrt.*: ompl:RRT); others (map.*, episode.*, world.*) to every planner. A planner a key does not
 // belong to runs once for all of that key's values: its run is shared by the logs of those parameter sets.
-// Relative file paths (worlds, scen, config) are taken relative to the experiment file's folder unless they
-// exist relative to the current directory.
+// Relative file paths (worlds, scen, config) are relative to the experiment file's folder.
 struct WorldEntry {
   std::string uri;     // without grid parameters
   std::string id;      // a folder/file name: the given name, or one made from the URI (and query)
   std::optional<std::vector<double>> start;  // x, y[, yaw]
   std::optional<std::vector<double>> goal;   // x, y
+  std::vector<std::vector<double>> via;      // a patrol's waypoints (x, y each) before the goal
   std::string scen;    // a Moving AI scenario file, with query
   int query = -1;
   int line = 0;        // in the experiment file, for messages

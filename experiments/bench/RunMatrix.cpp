@@ -146,6 +146,8 @@ RunMatrix expandMatrix(const Experiment& e) {
             for (double x : *world.goal) g2 += (g2.empty() ? "" : ",") + numberText(x);
             r.args.insert(r.args.end(), {"--start", s, "--goal", g2});
           }
+          for (const auto& point : world.via)
+            r.args.insert(r.args.end(), {"--via", numberText(point[0]) + "," + numberText(point[1])});
           if (!world.scen.empty()) r.args.insert(r.args.end(), {"--scen", world.scen, "--query", std::to_string(world.query)});
           by_dir.emplace(dir, r.index);
           runs.push_back(r.index);

@@ -169,6 +169,13 @@ class GroupLog {
   const std::vector<std::string>& warnings() const { return warnings_; }
 };
 
+// The run's navigate arguments, one per line (command.txt in its folder: what made it).
+std::string commandText(const BenchRun& r) {
+  std::string text = "navigate\n";
+  for (const auto& a : r.args) text += a + "\n";
+  return text;
+}
+
 // The summary a run that left none gets: what is known (world, planner, seed) and why it failed.
 json failedSummary(const Experiment& e, const BenchRun& r, const std::string& message, double wall_s) {
   return json{{"world", r.world_uri},
@@ -204,6 +211,11 @@ SweepResult runSweep(const Experiment& e, const RunMatrix& m, const std::vector<
   for (const auto& r : m.runs) {
     if (!inShard(r.index, o.shard, o.shards)) continue;
     ++result.in_shard;
+    // A run folder made by another command (the experiment file changed since) must not pass as this run.
+    const fs::path command = fs::path(o.out) / r.dir / "command.txt";
+    if (fs::is_regular_file(command) && readFile(command) != commandText(r))
+      throw Error((fs::path(o.out) / r.dir).string() + ": this run was made with another command (see its "
+                  "command.txt; the experiment file changed?): use another --out or remove the folder");
     const json s = readSummary(fs::path(o.out) / r.dir);
     if (s.is_null()) {
       todo.push_back(r.index);
@@ -263,6 +275,7 @@ SweepResult runSweep(const Experiment& e, const RunMatrix& m, const std::vector<
       const BenchRun& r = m.runs[todo[next++]];
       const fs::path dir = fs::path(o.out) / r.dir;
       io::makeDirectories(dir.string());
+      io::writeFileAtomically((dir / "command.txt").string(), commandText(r));
       ProcessPool::Job job;
       job.id = r.index;
       job.argv = {o.executable, "navigate"};

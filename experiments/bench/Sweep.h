@@ -32,7 +32,8 @@ struct SweepResult {
 
 // Runs the shard's part of the matrix (DESIGN 8 `hitmap bench`):
 // - each run is `EXECUTABLE navigate ARGS --out OUT/<run dir>` in its own process, `jobs` at a time, its stdout
-//   and stderr kept in the run folder; a run whose folder holds a summary.json is finished and not run again;
+//   and stderr kept in the run folder with the command (command.txt); a run whose folder holds a summary.json is
+//   finished and not run again; a folder whose command.txt differs (the file changed) is refused (hitmap::Error);
 // - a run that fails without writing its summary (bad input, a crash, a kill) gets one written here with
 //   termination error and the message (the last line of its stderr, or the signal), and the sweep goes on;
 // - every group (world x parameter set) whose runs in this shard have all finished gets its OMPL benchmark log,

@@ -36,11 +36,12 @@ namespace hitmap::cli {
 namespace {
 
 const char* kNavigateUsage =
-    "usage: hitmap navigate --world WORLD [--start X,Y[,YAW]] [--goal X,Y] [--scen FILE.scen --query K]\n"
+    "usage: hitmap navigate --world WORLD [--start X,Y[,YAW]] [--goal X,Y] [--via X,Y]... [--scen FILE.scen --query K]\n"
     "                       [--planner NAME] [--profile sim|real] [--config FILE.yaml]... [--set key=value]...\n"
     "                       [--seed N] [--max-frames N] --out DIR\n"
     "One episode: the robot explores from the start towards the goal (the scene's default query, or query K of\n"
     "the scenario file, unless --start/--goal give them) until it arrives, collides, times out or is stuck.\n"
+    "--via X,Y (repeatable) makes it a patrol: the waypoints in order, then the goal (loops for place recognition).\n"
     "Defaults: --planner hitmap, --profile sim (the paper's Table I), --seed 1, --max-frames 1500.\n"
     "Writes DIR/summary.json, frames.csv (one row per frame), map.png and run.log (an OMPL benchmark log:\n"
     "ompl_benchmark_statistics run.log -d runs.db); the summary, without its config, is the last stdout line.\n"
@@ -92,7 +93,7 @@ int navigateCommand(const std::vector<std::string>& argv) {
               << parameterHelp(table, profile);
     return 0;
   }
-  args.requireKnown({"--world", "--start", "--goal", "--scen", "--query", "--planner", "--profile", "--config",
+  args.requireKnown({"--world", "--start", "--goal", "--via", "--scen", "--query", "--planner", "--profile", "--config",
                      "--set", "--seed", "--max-frames", "--out"});
   if (!args.positionals().empty())
     throw UsageError("unexpected argument '" + args.positionals()[0] + "' (hitmap navigate --help)");
@@ -127,7 +128,16 @@ int navigateCommand(const std::vector<std::string>& argv) {
     const auto v = parseNumbers("--goal", args.get("--goal"), false);
     goal = Vec2(v[0], v[1]);
   }
+  std::vector<Vec2> via;
+  for (const auto& text : args.all("--via")) {
+    const auto v = parseNumbers("--via", text, false);
+    via.emplace_back(v[0], v[1]);
+  }
   int ix = 0, iy = 0;
+  for (const Vec2& w : via)
+    if (!world.cellOf(w.x(), w.y(), ix, iy) || !std::isfinite(world.groundHeight(w.x(), w.y())))
+      throw Error(uri + ": waypoint " + describe(w) + " is outside the world (" + boundsText(world) +
+                  ") or over a void cell");
   if (!world.cellOf(start.x, start.y, ix, iy) || !std::isfinite(world.groundHeight(start.x, start.y)))
     throw Error(uri + ": start " + describe(start.translation()) + " is outside the world (" + boundsText(world) +
                 ") or over a void cell");
@@ -167,23 +177,33 @@ int navigateCommand(const std::vector<std::string>& argv) {
   info.seed = seed;
   info.start_W = start;
   info.goal_W = goal;
+  info.via_W = via;
   info.frame_period_s = config.episode.frame_period_s;
   info.max_frames = config.episode.max_frames;
   info.config = table.toJson();
   info.planner_config = info.config.contains(planner_prefix) ? info.config[planner_prefix] : nlohmann::json::object();
-  info.optimal_length_m = navigation::shortestGroundTruthPath(world, start.translation(), goal,
-                                                              config.agent.map.mapper.inflation.robot_radius_m,
-                                                              config.episode.goal_tolerance_m)
-                              .length_m;
+  // The optimal patrol: the shortest leg from each point to the next.
+  std::vector<Vec2> targets = via;
+  targets.push_back(goal);
+  info.optimal_length_m = 0.0;
+  Vec2 from = start.translation();
+  for (const Vec2& to : targets) {
+    info.optimal_length_m += navigation::shortestGroundTruthPath(world, from, to,
+                                                                 config.agent.map.mapper.inflation.robot_radius_m,
+                                                                 config.episode.goal_tolerance_m)
+                                 .length_m;
+    from = to;
+  }
   io::makeDirectories(out);
 
   navigation::RunRecorder recorder(agent, *planner_view);
   sim::EpisodeResult result;
   const Timer wall;
   try {
-    result = sim::runEpisode(world, start, goal, recorder, config.episode);
+    result = sim::runEpisode(world, start, targets, recorder, config.episode);
     info.wall_time_s = wall.elapsedMs() / 1000.0;
     recorder.finish(result);
+    recorder.labelLoops(world, config.agent.map.mapper.inflation.robot_radius_m);
     navigation::setOutcome(info, result);
   } catch (const std::exception& e) {
     // A run that fails inside still leaves its record: what was recorded up to the failure.

@@ -30,9 +30,11 @@ class NavigationAgent : public sim::Agent {
     }();
     planners::PurePursuitController::Params controller;
     double look_around_rps = 0.9;  // turn rate when the planner has nothing
-    // The goal is given in the world, which is submap 0's frame: it moves with submap 0's anchor when a loop
-    // correction moves that anchor in O (off: the goal stays where the drifted odometry put it at the start).
-    bool goal_follows_corrections = true;
+    // The goal is given in the world, which is submap 0's frame: on, it moves with submap 0's anchor when a loop
+    // correction moves that anchor in O; off, it stays where the odometry frame put it at the start. Off by
+    // default: in the drifted campus patrol (experiments/paper_campus.yaml) on ended stuck 6.5 m from the goal
+    // (the corrections moved submap 0 further than the drift had), off reached it (issue 6 notes).
+    bool goal_follows_corrections = false;
   };
 
   NavigationAgent(const Params& params, std::unique_ptr<planners::ExplorationPlanner> planner);

@@ -10,6 +10,7 @@
 #include "hitmap/common/Statistics.h"
 #include "hitmap/io/AtomicFile.h"
 #include "hitmap/navigation/BenchmarkLog.h"
+#include "hitmap/navigation/GroundTruth.h"
 
 namespace hitmap::navigation {
 
@@ -77,7 +78,10 @@ sim::AgentCommand RunRecorder::step(const sim::AgentInput& in) {
   r.submaps = map.topology().submapCount();
   r.frontier_clusters = map.mapper().frontiers().clusters.size();
   if (f.new_submap) addEvent(r.events, "submap");
-  if (f.loop) addEvent(r.events, f.loop->accepted ? "loop_accepted" : "loop_rejected");
+  if (f.loop) {
+    addEvent(r.events, f.loop->accepted ? "loop_accepted" : "loop_rejected");
+    if (in.loop_candidate) r.loop_T_K_B = in.loop_candidate->T_K_B;
+  }
   if (f.correction) addEvent(r.events, "correction");
   frames_.push_back(std::move(r));
   since_step_.reset();
@@ -89,7 +93,24 @@ void RunRecorder::finish(const sim::EpisodeResult& result) {
     if (i < result.trajectory.size()) frames_[i].true_W = result.trajectory[i];
     if (i < result.move_lengths_m.size()) frames_[i].step_m = result.move_lengths_m[i];
   }
+  for (const int f : result.waypoint_frames)
+    if (f >= 0 && static_cast<std::size_t>(f) < frames_.size()) addEvent(frames_[static_cast<std::size_t>(f)].events, "waypoint");
   if (result.termination == sim::Termination::Goal && !frames_.empty()) addEvent(frames_.back().events, "goal");
+}
+
+void RunRecorder::labelLoops(const world::World& world, double radius_m) {
+  navigation::labelLoops(world, frames_, radius_m);
+}
+
+void labelLoops(const world::World& world, std::vector<FrameRecord>& frames, double radius_m) {
+  for (auto& f : frames) {
+    if (!f.loop_T_K_B || !std::isfinite(f.true_W.x)) continue;
+    const Vec2 robot = f.true_W.translation();
+    const Vec2 keyframe = (f.true_W * f.loop_T_K_B->inverse()).translation();
+    const double straight = (keyframe - robot).norm();
+    const double driven = shortestGroundTruthPath(world, robot, keyframe, radius_m, 0.3).length_m;
+    f.loop_truth = driven <= 1.5 * straight + 1.0 ? 1 : 0;
+  }
 }
 
 void setOutcome(RunInfo& info, const sim::EpisodeResult& r) {
@@ -100,6 +121,7 @@ void setOutcome(RunInfo& info, const sim::EpisodeResult& r) {
   info.final_distance_m = r.final_distance_m;
   info.heading_reversals = r.heading_reversals;
   info.velocity_reversals = r.reversals;
+  info.waypoints_reached = static_cast<int>(r.waypoint_frames.size());
 }
 
 nlohmann::json runSummary(const RunInfo& info, const std::vector<FrameRecord>& frames, const HiTMap& map) {
@@ -110,9 +132,18 @@ nlohmann::json runSummary(const RunInfo& info, const std::vector<FrameRecord>& f
     peak = std::max(peak, f.totalBytes());
     active_peak = std::max(active_peak, f.bytes.active());
   }
-  int accepted = 0, rejected = 0;
+  int accepted = 0, rejected = 0, false_loops = 0, false_accepted = 0, true_rejected = 0;
   for (const auto& loop : map.topology().loops()) (loop.accepted ? accepted : rejected) += 1;
+  for (const auto& f : frames) {
+    if (f.loop_truth < 0) continue;
+    const bool was_accepted = f.events.find("loop_accepted") != std::string::npos;
+    false_loops += f.loop_truth == 0;
+    false_accepted += f.loop_truth == 0 && was_accepted;
+    true_rejected += f.loop_truth == 1 && !was_accepted;
+  }
   const FrameRecord last = frames.empty() ? FrameRecord{} : frames.back();
+  nlohmann::json via = nlohmann::json::array();
+  for (const Vec2& w : info.via_W) via.push_back({w.x(), w.y()});
   nlohmann::json j = {
       {"world", info.world},
       {"world_name", info.world_name},
@@ -121,6 +152,8 @@ nlohmann::json runSummary(const RunInfo& info, const std::vector<FrameRecord>& f
       {"seed", info.seed},
       {"start", {info.start_W.x, info.start_W.y, info.start_W.yaw}},
       {"goal", {info.goal_W.x(), info.goal_W.y()}},
+      {"via", via},
+      {"waypoints_reached", info.waypoints_reached},
       {"success", info.termination == "goal"},
       {"termination", info.termination},
       {"frames", info.frames},
@@ -134,6 +167,9 @@ nlohmann::json runSummary(const RunInfo& info, const std::vector<FrameRecord>& f
       {"loops_detected", map.topology().loops().size()},
       {"loops_accepted", accepted},
       {"loops_rejected", rejected},
+      {"loops_false", false_loops},            // checked candidates the ground truth calls false (labelLoops)
+      {"loops_false_accepted", false_accepted},
+      {"loops_true_rejected", true_rejected},
       {"map_bytes_peak", peak},
       {"map_bytes_final", last.totalBytes()},
       {"active_bytes_peak", active_peak},

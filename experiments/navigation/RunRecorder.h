@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "hitmap/navigation/NavigationAgent.h"
 #include "hitmap/planners/ExplorationPlanner.h"
 #include "hitmap/sim/Episode.h"
+#include "hitmap/world/World.h"
 
 namespace hitmap::navigation {
 
@@ -37,6 +39,10 @@ struct FrameRecord {
   std::size_t vertices = 0;       // live + frozen roadmap vertices
   std::size_t submaps = 0, frontier_clusters = 0;
   std::string events;             // '|'-joined: submap, loop_accepted, loop_rejected, correction, goal
+  // A loop candidate the map checked this frame: the measured robot pose in the keyframe, and whether the
+  // ground truth calls it a true revisit (labelLoops: 1 true, 0 false - recognised through a wall; -1 unknown).
+  std::optional<Pose2> loop_T_K_B;
+  int loop_truth = -1;
 };
 
 // Wraps the navigation agent for an episode and records one FrameRecord per step (what the agent got and did,
@@ -55,6 +61,8 @@ class RunRecorder : public sim::Agent {
 
   void finish(const sim::EpisodeResult& result);
   const std::vector<FrameRecord>& frames() const { return frames_; }
+  // After finish(): labels the loop candidates (navigation::labelLoops).
+  void labelLoops(const world::World& world, double radius_m);
 
  private:
   NavigationAgent& agent_;
@@ -62,6 +70,12 @@ class RunRecorder : public sim::Agent {
   std::vector<FrameRecord> frames_;
   Timer since_step_;
 };
+
+// Labels each checked loop candidate of the run (frames after RunRecorder::finish) against the ground truth: the
+// keyframe's true position is the robot's true pose times the measured T_K_B inverse; the candidate is a true
+// revisit when the robot (a disc of radius_m) can drive there on the true map within 1.5 x the straight distance
+// + 1 m, false otherwise (the recogniser fired through a wall).
+void labelLoops(const world::World& world, std::vector<FrameRecord>& frames, double radius_m);
 
 // What a run was and how it ended, beside its frames (the summary's scalar fields).
 struct RunInfo {
@@ -72,6 +86,8 @@ struct RunInfo {
   std::uint64_t seed = 1;
   Pose2 start_W;
   Vec2 goal_W = Vec2::Zero();
+  std::vector<Vec2> via_W;    // a patrol's waypoints before the goal
+  int waypoints_reached = 0;
   std::string termination;    // goal, collision, timeout, stuck, gave_up, error
   std::string error;          // the message, for termination error
   int frames = 0;

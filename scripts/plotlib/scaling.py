@@ -4,7 +4,7 @@ import math
 from . import common
 from .common import plt
 
-DEFAULT_X = "param_scene_size"
+DEFAULT_X = "param_world_size_m"
 LOG_SPAN = 10.0  # log-log axes when the parameter spans more than this factor
 
 

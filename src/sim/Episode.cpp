@@ -29,8 +29,8 @@ void require(bool ok, const std::string& what) {
 }
 
 // The loop of runEpisode() without the reversal count (filled in from the trajectory afterwards).
-EpisodeResult runLoop(const world::World& world, const Pose2& start_W, const Vec2& goal_W, Agent& agent,
-                      const EpisodeParams& p);
+EpisodeResult runLoop(const world::World& world, const Pose2& start_W, const std::vector<Vec2>& goals_W,
+                      Agent& agent, const EpisodeParams& p);
 
 }  // namespace
 
@@ -83,22 +83,30 @@ int headingReversals(const std::vector<Pose2>& path) {
 
 EpisodeResult runEpisode(const world::World& world, const Pose2& start_W, const Vec2& goal_W, Agent& agent,
                          const EpisodeParams& p) {
-  EpisodeResult r = runLoop(world, start_W, goal_W, agent, p);
+  return runEpisode(world, start_W, std::vector<Vec2>{goal_W}, agent, p);
+}
+
+EpisodeResult runEpisode(const world::World& world, const Pose2& start_W, const std::vector<Vec2>& goals_W,
+                         Agent& agent, const EpisodeParams& p) {
+  require(!goals_W.empty(), "an episode needs a goal");
+  EpisodeResult r = runLoop(world, start_W, goals_W, agent, p);
   r.heading_reversals = headingReversals(r.trajectory);
   return r;
 }
 
 namespace {
 
-EpisodeResult runLoop(const world::World& world, const Pose2& start_W, const Vec2& goal_W, Agent& agent,
-                      const EpisodeParams& p) {
+EpisodeResult runLoop(const world::World& world, const Pose2& start_W, const std::vector<Vec2>& goals_W,
+                      Agent& agent, const EpisodeParams& p) {
   require(std::isfinite(p.frame_period_s) && p.frame_period_s > 0.0, "frame_period_s must be finite and > 0");
   require(p.max_frames >= 1, "max_frames must be >= 1");
   require(std::isfinite(p.goal_tolerance_m) && p.goal_tolerance_m > 0.0, "goal_tolerance_m must be finite and > 0");
   require(std::isfinite(p.stuck_window_s) && p.stuck_window_s > 0.0, "stuck_window_s must be finite and > 0");
   require(std::isfinite(p.stuck_radius_m) && p.stuck_radius_m >= 0.0, "stuck_radius_m must be finite and >= 0");
-  require(goal_W.allFinite() && std::isfinite(world.groundHeight(goal_W.x(), goal_W.y())),
-          "goal (" + std::to_string(goal_W.x()) + ", " + std::to_string(goal_W.y()) + ") is off the map or over a void cell");
+  for (const Vec2& g : goals_W)
+    require(g.allFinite() && std::isfinite(world.groundHeight(g.x(), g.y())),
+            std::string(&g == &goals_W.back() ? "goal" : "waypoint") + " (" + std::to_string(g.x()) + ", " +
+                std::to_string(g.y()) + ") is off the map or over a void cell");
 
   DiffDriveRobot robot(world, start_W, p.robot);  // refuses a start in collision, naming the world
   const world::HeightFieldRayCaster caster(world);
@@ -115,17 +123,21 @@ EpisodeResult runLoop(const world::World& world, const Pose2& start_W, const Vec
   EpisodeResult r;
   r.trajectory.push_back(start_W);
   SensorFrame frame;
-  // Goal in O: O is W at the start (the drift starts from the true start pose).
-  const Vec2 goal_O = goal_W;
+  // Goal in O: O is W at the start (the drift starts from the true start pose). Waypoints come first, in order.
+  std::size_t target = 0;
   Vec2 spot = start_W.translation();  // where the robot was when the stuck window began
   double spot_time = 0.0;
   int last_sign = 0;
   for (int f = 0;; ++f) {
     const Pose2 T_W_B = robot.pose();
-    const double distance = (T_W_B.translation() - goal_W).norm();
-    r.final_distance_m = distance;
     r.frames = f;
     r.time_s = f * p.frame_period_s;
+    while (target + 1 < goals_W.size() && (T_W_B.translation() - goals_W[target]).norm() <= p.goal_tolerance_m) {
+      r.waypoint_frames.push_back(f);
+      ++target;
+    }
+    const double distance = (T_W_B.translation() - goals_W[target]).norm();
+    r.final_distance_m = distance;
     if (distance <= p.goal_tolerance_m) {
       r.termination = Termination::Goal;
       return r;
@@ -153,7 +165,7 @@ EpisodeResult runLoop(const world::World& world, const Pose2& start_W, const Vec
     in.T_O_B = odometry.estimate();
     in.T_O_S = (in.T_O_B * T_W_B.inverse()).toIso3(0.0) * frame.T_W_S;
     in.base_z_O = world.groundHeight(T_W_B.x, T_W_B.y);
-    in.goal_O = goal_O;
+    in.goal_O = goals_W[target];
     if (p.place_recognition && agent.currentSubmap() >= 0) in.loop_candidate = recognizer.query(agent.currentSubmap(), T_W_B);
     const AgentCommand cmd = agent.step(in);
     if (agent.startedSubmap()) recognizer.addKeyframe(agent.currentSubmap(), T_W_B);
@@ -175,7 +187,7 @@ EpisodeResult runLoop(const world::World& world, const Pose2& start_W, const Vec
     if (m.collided) {
       r.frames = f + 1;
       r.time_s = r.frames * p.frame_period_s;
-      r.final_distance_m = (robot.pose().translation() - goal_W).norm();
+      r.final_distance_m = (robot.pose().translation() - goals_W[target]).norm();
       r.termination = Termination::Collision;
       return r;
     }

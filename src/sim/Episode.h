@@ -81,7 +81,8 @@ struct EpisodeResult {
   double path_length_m = 0.0;
   int reversals = 0;              // sign changes of the commanded linear velocity (ignoring stops)
   int heading_reversals = 0;      // the paper's back-and-forth: headingReversals(trajectory)
-  double final_distance_m = 0.0;  // true distance to the goal at the end
+  double final_distance_m = 0.0;  // true distance to the goal (or the waypoint it was heading for) at the end
+  std::vector<int> waypoint_frames;  // the frame each waypoint was reached (a patrol: runEpisode with goals)
   std::vector<Pose2> trajectory;  // true poses, one per frame, the start first
   std::vector<double> move_lengths_m;  // arc length driven by each move: trajectory[i] -> trajectory[i + 1]
 };
@@ -98,5 +99,9 @@ int headingReversals(const std::vector<Pose2>& path);
 // Throws hitmap::Error for bad parameters, a start in collision or off the map, or a goal off the map.
 EpisodeResult runEpisode(const world::World& world, const Pose2& start_W, const Vec2& goal_W, Agent& agent,
                          const EpisodeParams& params);
+// A patrol: the waypoints in order, then the goal (the last one). The agent's goal_O is the next one; a point
+// counts as reached within goal_tolerance_m. Drives loops for place recognition (paper_campus).
+EpisodeResult runEpisode(const world::World& world, const Pose2& start_W, const std::vector<Vec2>& goals_W,
+                         Agent& agent, const EpisodeParams& params);
 
 }  // namespace hitmap::sim

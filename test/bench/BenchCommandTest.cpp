@@ -128,6 +128,16 @@ TEST(BenchCommandTest, WholeSweepLoadsIntoOneDatabase) {
   const auto k = nlohmann::json::parse(again.lastLine());
   EXPECT_EQ(k["ran"], 0);
   EXPECT_EQ(k["skipped"], 12);
+
+  // The experiment changed (another frame limit): its runs are not the ones in the folder, and bench says so.
+  const fs::path changed = scratch() / "changed" / "bench_test.yaml";
+  fs::create_directories(changed.parent_path());
+  std::string text = kExperiment;
+  text.replace(text.find("max_frames: 20"), 14, "max_frames: 21");
+  std::ofstream(changed) << text;
+  const auto refused = runHitmap({"bench", changed.string(), "--out", out.string()});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("made with another command"), std::string::npos) << refused.err;
 }
 
 TEST(BenchCommandTest, ThreeShardsGiveTheWholeSweepsRuns) {

@@ -34,7 +34,7 @@ EXPERIMENT_COLS = [
     ("date", "DATETIME"), ("seed", "VARCHAR(24)"), ("setup", "TEXT"), ("frame_period_s", "REAL"),
     ("max_frames", "INTEGER"), ("profile", "TEXT"), ("world", "TEXT"), ("experiment", "TEXT"),
     ("parameter_set", "TEXT"), ("param_hitmap_w_d", "REAL"), ("param_hitmap_w_l", "REAL"),
-    ("param_scene_size", "REAL"),
+    ("param_world_size_m", "REAL"),
 ]
 RUN_COLS = [
     ("time", "REAL"), ("solved", "BOOLEAN"), ("termination", "ENUM"), ("seed", "INTEGER"), ("frames", "INTEGER"),
@@ -109,7 +109,7 @@ def generate_runs():
                 n = 10 + size // 2
                 run("paper_scaling", f"scene:bugtrap?size={size}", f"scene.size={size}", label, seed, True, n,
                     2.0 * size, 1.5 * size, 1, progress(n, label, 100000, 1000),
-                    params={"param_scene_size": float(size)},
+                    params={"param_world_size_m": float(size)},
                     peak=int(size * size * (1000 if label == "gem_costmap" else 100)) + seed)
     return runs
 
@@ -121,7 +121,7 @@ def make_db(path, runs, omit=(), legacy=False):
     omit = set(omit)
     if legacy:
         omit |= {"experiments.experiment", "experiments.parameter_set", "experiments.param_hitmap_w_d",
-                 "experiments.param_hitmap_w_l", "experiments.param_scene_size", "runs.seed", "runs.error",
+                 "experiments.param_hitmap_w_l", "experiments.param_world_size_m", "runs.seed", "runs.error",
                  "progress.frontier_clusters", "progress.correction", "progress.loop_accepted",
                  "progress.loop_rejected"}
     ecols = [c for c in EXPERIMENT_COLS if f"experiments.{c[0]}" not in omit]
@@ -316,7 +316,7 @@ class PlotsTest(unittest.TestCase):
             self.assertEqual([p["x"] for p in pts], [10.0, 40.0, 160.0])
             for p in pts:
                 mine = [r for r in self.runs if r["experiment"] == "paper_scaling" and r["planner"] == label
-                        and r["params"]["param_scene_size"] == p["x"]]
+                        and r["params"]["param_world_size_m"] == p["x"]]
                 firsts, lasts = [], []
                 for r in mine:
                     ms = [q["frame_ms"] for q in sorted(r["progress"], key=lambda q: q["time"])]
@@ -437,7 +437,7 @@ class PlotsTest(unittest.TestCase):
         paths, skipped = quiet(plotlib.run, conn, self.out_dir("legacy"), list(plotlib.KINDS), {})
         kinds = {s["kind"]: s["why"] for s in skipped}
         self.assertIn("param_hitmap_w_d", kinds["ablation"])
-        self.assertIn("param_scene_size", kinds["scaling"])
+        self.assertIn("param_world_size_m", kinds["scaling"])
         self.assertIn("correction", kinds["memory"])
         names = sorted(os.path.basename(p) for p in paths)
         self.assertEqual(names, ["memory_scene_bugtrap_default.png", "planners_scene_bugtrap.png"])

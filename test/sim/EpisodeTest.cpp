@@ -243,3 +243,32 @@ TEST(HeadingReversals, TurningOnTheSpotAddsNothingAndATightCircleCounts) {
   }
   EXPECT_EQ(hitmap::sim::headingReversals(circle), 7);
 }
+
+// A patrol: the agent is given the first waypoint, then the next once it is within the tolerance, then the goal.
+TEST(Episode, APatrolVisitsItsWaypointsInOrderBeforeTheGoal) {
+  Scripted agent(headFor);
+  std::vector<Vec2> goals_seen;
+  Scripted recording([&](const AgentInput& in) {
+    if (goals_seen.empty() || !goals_seen.back().isApprox(in.goal_O)) goals_seen.push_back(in.goal_O);
+    return headFor(in);
+  });
+  const Pose2 start(7.5, 4.5, M_PI / 2);
+  const std::vector<Vec2> patrol = {Vec2(7.5, 6.0), Vec2(7.5, 4.6), Vec2(7.5, 5.6)};
+  const auto r = hitmap::sim::runEpisode(bugtrap(), start, patrol, recording, EpisodeParams{});
+  EXPECT_EQ(r.termination, Termination::Goal);
+  ASSERT_EQ(goals_seen.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_TRUE(goals_seen[i].isApprox(patrol[i])) << i;
+  // Up 1.2 m (10 frames), the turn, down 1.1 m, the turn, up 0.7 m: the first waypoint at frame 10.
+  ASSERT_EQ(r.waypoint_frames.size(), 2u);
+  EXPECT_EQ(r.waypoint_frames[0], 10);
+  EXPECT_GT(r.waypoint_frames[1], r.waypoint_frames[0] + 8);
+  EXPECT_LE((r.trajectory.back().translation() - patrol.back()).norm(), 0.3);
+  EXPECT_GE(r.heading_reversals, 2);
+  // A waypoint off the map is refused, named as a waypoint.
+  try {
+    hitmap::sim::runEpisode(bugtrap(), start, std::vector<Vec2>{Vec2(-5.0, 1.0), Vec2(7.5, 6.0)}, agent, EpisodeParams{});
+    ADD_FAILURE() << "no error";
+  } catch (const hitmap::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("waypoint (-5"), std::string::npos) << e.what();
+  }
+}
