@@ -9,6 +9,10 @@
 //    them exactly on the final LocalArea graph (so every query lies in the part of the map the roadmap covers).
 // 3. Per query one Benchmark (HiTMapBacktrace and the OMPL planners, --runs each, --time each): one log per
 //    query in DIR, its first line fixed (OMPL 1.5.2 writes an empty version, DESIGN 7).
+// 4. Direct timing (unless --no-direct-timing): per query and planner, --runs solves timed around solve() alone
+//    (SolveTiming: no termination-condition or progress thread), on the same SpaceInformation and queries.
+//    Benchmark's per-run threads cost 0.1-1 ms, more than HiTMapBacktrace's whole solve, so its "time" column
+//    measures the harness; these numbers are the planners' own.
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/tools/benchmark/Benchmark.h>
@@ -27,6 +31,7 @@
 #include "Profiles.h"
 #include "hitmap/common/Error.h"
 #include "hitmap/common/Rng.h"
+#include "hitmap/common/Statistics.h"
 #include "hitmap/hitmap/BindParams.h"
 #include "hitmap/io/AtomicFile.h"
 #include "hitmap/navigation/NavigationAgent.h"
@@ -34,6 +39,7 @@
 #include "hitmap/planners/hitmap/HiTMapPlanner.h"
 #include "hitmap/planners/ompl_query/HiTMapBacktrace.h"
 #include "hitmap/planners/ompl_query/OmplReplanner.h"
+#include "hitmap/planners/ompl_query/SolveTiming.h"
 #include "hitmap/sim/BindParams.h"
 #include "hitmap/sim/Episode.h"
 #include "hitmap/state_spaces/LocalMapSpace.h"
@@ -51,7 +57,7 @@ const char* kQueryBenchUsage =
     "usage: hitmap query-bench --world WORLD [--config FILE.yaml]... [--set key=value]...\n"
     "                          --planners hitmap,PRM,RRT,... [--checker grid|fcl] [--time S] [--runs N]\n"
     "                          [--queries N] [--seed N] [--frames N] [--keep-edge-checks] [--progress-period S]\n"
-    "                          --out DIR\n"
+    "                          [--no-direct-timing] --out DIR\n"
     "Explores the world first (one hitmap episode from its default start to its default goal, at most --frames\n"
     "frames, default 1500), then benchmarks point-to-point queries in the explored map: --queries (default 5)\n"
     "seeded start/goal pairs among known free cells that HiTMap's roadmap connects, each run --runs times\n"
@@ -62,11 +68,18 @@ const char* kQueryBenchUsage =
     "              runs (a multi-query roadmap; Benchmark's clear() before each run forgets them by default)\n"
     "  --progress-period  Benchmark's progress sampling, seconds (default 0.01): the resolution of first-solution\n"
     "              times read from progress (PRM)\n"
+    "  --no-direct-timing  skip the direct timing: after each query's Benchmark, every planner's own solve() is\n"
+    "              timed --runs times without Benchmark's threads (their 0.1-1 ms a run exceed HiTMapBacktrace's\n"
+    "              solve): a fresh problem, clear() and setup() outside the timer, a time limit that starts no\n"
+    "              thread; every planner but RRTstar stops at its first solution (path length with an infinite\n"
+    "              cost threshold, or an exact solution in the problem); RRTstar runs --time (the length reference)\n"
     "Writes DIR/query_<k>.log (OMPL benchmark logs: ompl_benchmark_statistics DIR/*.log -d DIR/q.db) and\n"
     "DIR/query_bench.json, and prints that JSON as the last stdout line: per planner the median time to the\n"
     "first solution, the exact success rate, median path lengths, and HiTMapBacktrace's ratios against\n"
     "PRM/RRT (time) and RRTstar (length); for HiTMapBacktrace also the median time inside its solve() (Benchmark's\n"
-    "time also holds its termination-condition thread, which every planner pays).\n";
+    "time also holds its termination-condition thread, which every planner pays); from the direct timing per planner\n"
+    "solve_ms_p50/p90, solve_solved, solve_length_m_p50, and \"speedup\": PRM/RRT/RRTConnect's solve_ms_p50 over\n"
+    "HiTMapBacktrace's, and HiTMapBacktrace's solve_length_m_p50 over RRTstar's.\n";
 
 // Extra parameters of the queries (key group `query.`).
 struct QueryParams {
@@ -176,6 +189,19 @@ QueryStats statsOf(const ot::Benchmark::PlannerExperiment& p) {
   return s;
 }
 
+// One planner's direct timing (SolveTiming) on one query: times and lengths of the exact runs.
+struct DirectStats {
+  int runs = 0, solved = 0;
+  std::vector<double> solve_ms, length_m, motion_checks;
+};
+
+// The planner that keeps its whole time limit in the direct timing: the path-length reference.
+const char* const kLengthReference = "RRTstar";
+
+nlohmann::json quantileOrNull(const std::vector<double>& v, double q) {
+  return v.empty() ? nlohmann::json(nullptr) : number(quantile(v, q));
+}
+
 // The log as Benchmark writes it, with OMPL 1.5.2's empty version line fixed.
 std::string fixedLog(const ot::Benchmark& b) {
   std::ostringstream out;
@@ -232,7 +258,7 @@ map::OccupancyGrid cropToKnown(const map::OccupancyGrid& in, int margin_cells) {
 }  // namespace
 
 int queryBenchCommand(const std::vector<std::string>& argv) {
-  const Args args(argv, {"--help", "--keep-edge-checks"});
+  const Args args(argv, {"--help", "--keep-edge-checks", "--no-direct-timing"});
   // The simulation configuration (Table I) as episode tests use it (test/support/NavigationConfig.h).
   navigation::NavigationAgent::Params agent;
   agent.map.mapper.elevation.size_m = 5.0;
@@ -261,7 +287,7 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
     return 0;
   }
   args.requireKnown({"--world", "--config", "--set", "--planners", "--checker", "--time", "--runs", "--queries",
-                     "--seed", "--frames", "--keep-edge-checks", "--progress-period", "--out"});
+                     "--seed", "--frames", "--keep-edge-checks", "--progress-period", "--no-direct-timing", "--out"});
   if (!args.positionals().empty())
     throw UsageError("unexpected argument '" + args.positionals()[0] + "' (hitmap query-bench --help)");
   const std::string uri = args.require("--world");
@@ -273,6 +299,7 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
   const auto seed = static_cast<std::uint64_t>(args.getInteger("--seed", 1, 0));
   const bool keep_edge_checks = args.has("--keep-edge-checks");
   const double progress_period_s = args.getPositive("--progress-period", kProgressPeriodS);
+  const bool direct_timing = !args.has("--no-direct-timing");
 
   // Planner names: hitmap and OMPL's, checked before anything runs.
   std::vector<std::string> names;  // as benchmarked: HiTMapBacktrace or the OMPL class name
@@ -376,6 +403,7 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
   // 3. One Benchmark per query.
   io::makeDirectories(out);
   std::vector<std::map<std::string, QueryStats>> stats(queries.size());
+  std::vector<std::map<std::string, DirectStats>> direct(queries.size());
   std::vector<std::string> logs;
   nlohmann::json query_list = nlohmann::json::array();
   for (std::size_t k = 0; k < queries.size(); ++k) {
@@ -420,6 +448,27 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
     logs.push_back(path);
     const auto& exp = b.getRecordedExperimentData();
     for (std::size_t p = 0; p < exp.planners.size() && p < names.size(); ++p) stats[k][names[p]] = statsOf(exp.planners[p]);
+    // 4. The same query, each planner's own solve() timed: a fresh planner per (query, planner), as Benchmark has.
+    if (direct_timing)
+      for (const auto& n : names) {
+        planners::SolveTiming::Params tp;
+        tp.time_limit_s = time_s;
+        tp.first_solution = n != kLengthReference;
+        const planners::SolveTiming timing(si, tp);
+        const ob::PlannerPtr planner =
+            n == "HiTMapBacktrace" ? makeBacktrace(keep_edge_checks) : planners::makeOmplPlanner(n, si);
+        DirectStats& d = direct[k][n];
+        for (long r = 0; r < runs; ++r) {
+          const planners::SolveTiming::Run run =
+              timing.run(*planner, queries[k].start, queries[k].goal, 0.5 * grid->grid.resolution_m);
+          ++d.runs;
+          if (!run.exact) continue;
+          ++d.solved;
+          d.solve_ms.push_back(run.solve_ms);
+          d.length_m.push_back(run.length_m);
+          d.motion_checks.push_back(static_cast<double>(run.motion_checks));
+        }
+      }
     query_list.push_back({{"start", {queries[k].start.x(), queries[k].start.y()}},
                           {"goal", {queries[k].goal.x(), queries[k].goal.y()}},
                           {"distance_m", (queries[k].goal - queries[k].start).norm()}});
@@ -453,6 +502,66 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
       results[n]["solve_s_median"] = number(median(all.solve_s));
       results[n]["benchmark_overhead_s_median"] = number(median(all.overhead_s));
     }
+    if (direct_timing) {
+      DirectStats d;
+      for (const auto& q : direct) {
+        const DirectStats& x = q.at(n);
+        d.runs += x.runs;
+        d.solved += x.solved;
+        d.solve_ms.insert(d.solve_ms.end(), x.solve_ms.begin(), x.solve_ms.end());
+        d.length_m.insert(d.length_m.end(), x.length_m.begin(), x.length_m.end());
+        d.motion_checks.insert(d.motion_checks.end(), x.motion_checks.begin(), x.motion_checks.end());
+      }
+      results[n]["solve_mode"] = n == kLengthReference ? "time_limit" : "first_solution";
+      results[n]["solve_runs"] = d.runs;
+      results[n]["solve_solved"] = d.solved;
+      results[n]["solve_ms_p50"] = quantileOrNull(d.solve_ms, 0.5);
+      results[n]["solve_ms_p90"] = quantileOrNull(d.solve_ms, 0.9);
+      results[n]["solve_length_m_p50"] = quantileOrNull(d.length_m, 0.5);
+      results[n]["solve_motion_checks_p50"] = quantileOrNull(d.motion_checks, 0.5);
+    }
+  }
+  // Direct timing: the ratios of the pooled p50s above (the headline), and per query (p50 over that query's
+  // runs) so that the worst query shows.
+  nlohmann::json speedup = nullptr;
+  const bool has_hitmap = std::find(names.begin(), names.end(), "HiTMapBacktrace") != names.end();
+  if (direct_timing && has_hitmap) {
+    speedup = nlohmann::json::object();
+    nlohmann::json per_query = nlohmann::json::object();
+    auto p50 = [](const std::vector<double>& v) {
+      return v.empty() ? std::numeric_limits<double>::quiet_NaN() : quantile(v, 0.5);
+    };
+    auto ratioOf = [](double a, double b) {
+      return std::isfinite(a) && std::isfinite(b) && b > 0.0 ? a / b : std::numeric_limits<double>::quiet_NaN();
+    };
+    auto pooled = [&](const std::string& n, bool length) {
+      const auto& r = results[n][length ? "solve_length_m_p50" : "solve_ms_p50"];
+      return r.is_number() ? r.get<double>() : std::numeric_limits<double>::quiet_NaN();
+    };
+    for (const std::string other : {"PRM", "RRT", "RRTConnect"}) {
+      if (std::find(names.begin(), names.end(), other) == names.end()) continue;
+      speedup[other] = number(ratioOf(pooled(other, false), pooled("HiTMapBacktrace", false)));
+      nlohmann::json list = nlohmann::json::array();
+      for (const auto& q : direct)
+        list.push_back(number(ratioOf(p50(q.at(other).solve_ms), p50(q.at("HiTMapBacktrace").solve_ms))));
+      per_query[other] = list;
+    }
+    if (std::find(names.begin(), names.end(), kLengthReference) != names.end()) {
+      speedup["path_ratio_RRTstar"] = number(ratioOf(pooled("HiTMapBacktrace", true), pooled(kLengthReference, true)));
+      nlohmann::json list = nlohmann::json::array();
+      for (const auto& q : direct)
+        list.push_back(number(ratioOf(p50(q.at("HiTMapBacktrace").length_m), p50(q.at(kLengthReference).length_m))));
+      per_query["path_ratio_RRTstar"] = list;
+    }
+    nlohmann::json per_query_median = nlohmann::json::object();
+    for (const auto& [key, list] : per_query.items()) {
+      std::vector<double> v;
+      for (const auto& x : list)
+        if (x.is_number()) v.push_back(x.get<double>());
+      per_query_median[key] = number(median(v));
+    }
+    speedup["per_query"] = per_query;
+    speedup["per_query_median"] = per_query_median;
   }
   enum class Metric { FirstSolution, Length, SimplifiedLength };
   auto ratio = [&](const std::string& other, Metric m) -> nlohmann::json {
@@ -477,6 +586,7 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
       {"time_s", time_s},
       {"runs", runs},
       {"keep_edge_checks", keep_edge_checks},
+      {"direct_timing", direct_timing},
       {"progress_period_s", progress_period_s},
       {"queries_wanted", wanted},
       {"queries", query_list},
@@ -509,11 +619,16 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
         {"hitmap_vs_RRT_time", ratio("RRT", Metric::FirstSolution)},
         {"hitmap_vs_RRTstar_length", ratio("RRTstar", Metric::Length)},
         {"hitmap_vs_RRTstar_simplified_length", ratio("RRTstar", Metric::SimplifiedLength)}}},
+      {"speedup", speedup},
       {"note",
        "times: first solution (reported through the ProblemDefinition's callback, else the first progress sample "
        "with a finite best cost (progress_period_s steps; PRM), else the run's time); "
        "solve_s: time inside HiTMapBacktrace's solve(), benchmark_overhead_s: the rest of the run's time; "
-       "success: exact solutions; ratios: median over queries of the per-query median ratio"},
+       "success: exact solutions; ratios: median over queries of the per-query median ratio; "
+       "solve_*: direct timing of solve() alone (no Benchmark threads), exact runs only, first solution except "
+       "RRTstar (solve_mode); speedup: other planner's solve_ms_p50 / HiTMapBacktrace's, path_ratio_RRTstar: "
+       "HiTMapBacktrace's solve_length_m_p50 / RRTstar's; per_query: the same per query (p50 over its runs), "
+       "per_query_median: their median"},
   };
   io::writeFileAtomically((std::filesystem::path(out) / "query_bench.json").string(), j.dump(2) + "\n");
   printJson(j);
