@@ -4,8 +4,8 @@
   /usr/bin/python3 scripts/bench_table.py runs.db [--experiment NAME]
 
 Columns: runs, goals, frames and path / optimal (means over the runs that reached the goal), heading reversals,
-peak map and active bytes, median per-frame ms, loops accepted / rejected (means over all runs), and, from the
-progress rows, per-frame ms at loop corrections (median) against all frames. Exit 2 for a database it cannot read.
+peak map and active bytes, median per-frame ms, loops accepted / rejected and false loops (ground truth) accepted
+/ all (means over all runs), and, from the progress rows, the median per-frame ms at loop corrections. Exit 2 for a database it cannot read.
 """
 import argparse
 import os
@@ -52,8 +52,8 @@ def main(argv=None):
     for r in runs:
         groups.setdefault((r["experiment"], r["world"], r["parameter_set"], r["planner"]), []).append(r)
     print("| experiment | world | parameters | planner | runs | goals | frames | path / optimal | reversals "
-          "| map bytes peak | active bytes peak | frame ms p50 | ms at corrections | loops acc / rej |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "| map bytes peak | active bytes peak | frame ms p50 | ms at corrections | loops acc / rej | false loops acc / all |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for (exp, world, params, planner), rs in sorted(groups.items()):
         ok = [r for r in rs if r["solved"]]
         mean = lambda key, pool: (summary([r.get(key) for r in pool]) or {}).get("mean")  # noqa: E731
@@ -61,10 +61,11 @@ def main(argv=None):
         at = [correction_ms(conn, r["id"]) for r in rs]
         at_ms = [x[0] for x in at if x[0] is not None]
         loops = f"{fmt(mean('loops_accepted', rs))} / {fmt(mean('loops_rejected', rs))}"
+        false_loops = f"{fmt(mean('loops_false_accepted', rs))} / {fmt(mean('loops_false', rs))}"
         print(f"| {exp} | {world} | {params} | {planner} | {len(rs)} | {len(ok)} | {fmt(mean('frames', ok), 0)} "
               f"| {fmt(ratio['mean'] if ratio else None, 2)} | {fmt(mean('reversals', ok))} "
               f"| {fmt(mean('map_bytes_peak', rs), 0)} | {fmt(mean('active_bytes_peak', rs), 0)} "
-              f"| {fmt(mean('frame_ms_p50', rs), 2)} | {fmt(median(at_ms) if at_ms else None, 2)} | {loops} |")
+              f"| {fmt(mean('frame_ms_p50', rs), 2)} | {fmt(median(at_ms) if at_ms else None, 2)} | {loops} | {false_loops} |")
     return 0
 
 
