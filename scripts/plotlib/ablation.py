@@ -58,19 +58,9 @@ def ablation_cells(conn, x=DEFAULT_X, y=DEFAULT_Y, experiment=None, planner=None
 def plot(conn, out_dir, opts):
     x, y = opts.get("x") or DEFAULT_X, opts.get("y") or DEFAULT_Y
     figs = ablation_cells(conn, x, y, opts.get("experiment"), opts.get("planner"))
-    rcols = set(common.columns(conn, "runs"))
-    metrics = []
-    skipped = []
-    for key, lab in METRICS:
-        need = {"path_ratio_mean": ("path_length_m", "optimal_length_m"),
-                "reversals_mean": ("reversals",)}.get(key, ())
-        missing = [c for c in need if c not in rcols]
-        if missing:
-            why = f"runs has no column '{missing[0]}': panel '{lab}' omitted"
-            print(f"note: ablation: {why}")
-            skipped.append({"kind": "ablation", "why": why})
-        else:
-            metrics.append((key, lab))
+    need = {"path_ratio_mean": ("path_length_m", "optimal_length_m"), "reversals_mean": ("reversals",)}
+    metrics, skipped = common.available_panels(conn, "ablation",
+                                               [(key, lab, need.get(key, ())) for key, lab in METRICS])
     paths, used = [], set()
     many = len({f["planner"] for f in figs}) > 1
     for f in figs:

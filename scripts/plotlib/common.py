@@ -126,3 +126,21 @@ def fmt_value(v):
     if isinstance(v, float):
         return f"{v:g}"
     return str(v)
+
+
+def available_panels(conn, kind, panels):
+    """The (key, label) of the panels whose run columns exist, and a skip entry (printed as a note) per other.
+
+    panels: (key, label, needed run columns) triples.
+    """
+    rcols = set(columns(conn, "runs"))
+    kept, skipped = [], []
+    for key, lab, need in panels:
+        missing = [c for c in need if c not in rcols]
+        if missing:
+            why = f"runs has no column '{missing[0]}': panel '{lab.splitlines()[0]}' omitted"
+            print(f"note: {kind}: {why}")
+            skipped.append({"kind": kind, "why": why})
+        else:
+            kept.append((key, lab))
+    return kept, skipped

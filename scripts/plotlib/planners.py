@@ -53,16 +53,7 @@ def planner_stats(conn, experiment=None, planner=None):
 
 def plot(conn, out_dir, opts):
     worlds = planner_stats(conn, opts.get("experiment"), opts.get("planner"))
-    rcols = set(common.columns(conn, "runs"))
-    panels, skipped = [], []
-    for key, lab, need, _ in PANELS:
-        missing = [c for c in need if c not in rcols]
-        if missing:
-            why = f"runs has no column '{missing[0]}': panel '{lab.split(chr(10))[0]}' omitted"
-            print(f"note: planners: {why}")
-            skipped.append({"kind": "planners", "why": why})
-        else:
-            panels.append((key, lab))
+    panels, skipped = common.available_panels(conn, "planners", [(key, lab, need) for key, lab, need, _ in PANELS])
     colours = common.planner_colours([b["planner"] for w in worlds for b in w["bars"]])
     paths, used = [], set()
     for w in worlds:

@@ -25,6 +25,7 @@
 #include "hitmap/planners/ompl_query/OmplReplanner.h"
 #include "hitmap/state_spaces/LocalMapSpace.h"
 #include "support/OccupancyMaps.h"
+#include "support/WallRoom.h"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -34,14 +35,7 @@ using hitmap::planners::RoadmapGraph;
 
 namespace {
 
-ob::SpaceInformationPtr wallRoom() {
-  auto map = std::make_shared<const hitmap::map::OccupancyGrid>(hitmap::test::makeMap(
-      40, 0.1, hitmap::Vec2i(0, 0), [](int gx, int gy) {
-        const bool wall = gx >= 19 && gx <= 20 && gy <= 29;
-        return wall ? hitmap::map::CellClass::NonTraversable : hitmap::map::CellClass::Traversable;
-      }));
-  return hitmap::state_spaces::makeLocalMapSpaceInformation(map, {});
-}
+using hitmap::test::wallRoom;
 
 // n0 (1, 1) - n1 (1, 3.5) - n2 (3, 3.5) - n3 (3, 1) around the wall; n1 - n4 (2, 3.8) - n2 a longer way over the
 // gap; n0 - n3 straight through the wall (shorter, invalid); n5 (3.5, 2.5) alone.

@@ -21,6 +21,7 @@
 #include "hitmap/planners/ompl_query/OmplReplanner.h"
 #include "hitmap/state_spaces/LocalMapSpace.h"
 #include "support/OccupancyMaps.h"
+#include "support/WallRoom.h"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -45,14 +46,7 @@ void seedOnce() {
   (void)done;
 }
 
-ob::SpaceInformationPtr wallRoom() {
-  auto map = std::make_shared<const hitmap::map::OccupancyGrid>(hitmap::test::makeMap(
-      40, 0.1, hitmap::Vec2i(0, 0), [](int gx, int gy) {
-        const bool wall = gx >= 19 && gx <= 20 && gy <= 29;
-        return wall ? hitmap::map::CellClass::NonTraversable : hitmap::map::CellClass::Traversable;
-      }));
-  return hitmap::state_spaces::makeLocalMapSpaceInformation(map, {});
-}
+using hitmap::test::wallRoom;
 
 // n0 (1, 1) - n1 (1, 3.5) - n2 (3, 3.5) - n3 (3, 1) around the wall, and n0 - n3 through it (refused).
 RoadmapGraph aroundTheWall() {
