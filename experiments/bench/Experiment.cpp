@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <set>
 
 #include "hitmap/common/Error.h"
@@ -121,6 +122,13 @@ std::vector<long> integerList(const Reader& r, const YAML::Node& n, const std::s
     if (!n["first"] || !n["count"]) r.fail(n, "'" + key + "' as a map needs first and count");
     const long first = r.integer(n["first"], key + ".first", min_value);
     const long count = r.integer(n["count"], key + ".count", 1);
+    // A few bytes must not ask for billions of entries (memory) or run past the largest integer (overflow).
+    constexpr long kMaxCount = 100000;
+    if (count > kMaxCount)
+      r.fail(n["count"], "'" + key + ".count' must be at most " + std::to_string(kMaxCount) + ", got " + std::to_string(count));
+    if (first > std::numeric_limits<long>::max() - count)
+      r.fail(n["first"], "'" + key + "' runs past the largest integer (first " + std::to_string(first) + ", count " +
+                             std::to_string(count) + ")");
     for (long i = 0; i < count; ++i) out.push_back(first + i);
     return out;
   }
@@ -172,7 +180,7 @@ Experiment loadExperiment(const std::string& path) {
       if (!fs::is_regular_file(resolved)) r.fail(root["config"], "config file '" + f + "' not found");
       e.config_files.push_back(resolved);
     }
-  if (root["set"]) r.assignments(root["set"], "", e.sets);
+  if (root["set"]) r.assignments(root["set"], "", e.sets, &e.set_lines);
 
   if (!root["worlds"] || !root["worlds"].IsSequence() || root["worlds"].size() == 0)
     r.fail(root["worlds"] ? root["worlds"] : root, "the experiment needs 'worlds': a non-empty list");

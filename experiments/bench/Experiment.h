@@ -66,6 +66,7 @@ struct Experiment {
   std::vector<std::uint64_t> seeds{1};
   std::vector<std::string> config_files;  // resolved
   std::vector<std::pair<std::string, std::string>> sets;
+  std::vector<int> set_lines;  // the line of each of sets, for messages
   std::vector<WorldEntry> worlds;
   std::vector<PlannerEntry> planners;
   std::vector<GridAxis> grid;

@@ -83,7 +83,18 @@ RunMatrix expandMatrix(const Experiment& e) {
                                             "', which no planner of this experiment has"));
   };
   for (const auto& axis : e.grid) checkOwner(axis.key, axis.line);
-  for (const auto& [k, v] : e.sets) checkOwner(k, 0);
+  for (std::size_t i = 0; i < e.sets.size(); ++i) checkOwner(e.sets[i].first, e.set_lines[i]);
+
+  // The product is checked before expanding it: ten grid axes of ten values each are a few lines of YAML but
+  // 10^10 combinations, which would exhaust memory instead of being refused.
+  constexpr double kMaxRuns = 1.0e6;
+  double total = static_cast<double>(e.worlds.size()) * static_cast<double>(e.planners.size()) *
+                 static_cast<double>(e.seeds.size());
+  for (const auto& axis : e.grid) total *= static_cast<double>(axis.values.size());
+  if (total > kMaxRuns)
+    throw Error(fileError(e.file, "the experiment has " + formatNumber(total) +
+                                      " runs (worlds x grid combinations x planners x seeds); at most " +
+                                      formatNumber(kMaxRuns) + " are supported"));
 
   // Grid combinations: the last key varies fastest.
   std::vector<Assignments> combos{{}};
@@ -191,7 +202,7 @@ std::vector<RunSettings> validateMatrix(const Experiment& e, const RunMatrix& m)
         throw Error(fileError(e.file, line, std::string(where) + ": " + err.what()));
       }
     };
-    for (const auto& [k, v] : e.sets) apply(k, v, 0, "set");
+    for (std::size_t i = 0; i < e.sets.size(); ++i) apply(e.sets[i].first, e.sets[i].second, e.set_lines[i], "set");
     for (const auto& [k, v] : p.sets) apply(k, v, p.line, "planner set");
     for (const auto& [k, v] : r.grid) {
       int line = 0;

@@ -210,6 +210,8 @@ TEST(ExperimentTest, ValidationRefusesWhatARunWouldRefuse) {
       {"impossible value", "name: x\nworlds: [scene:bugtrap]\nplanners: [hitmap]\ngrid:\n  hitmap.start_radius_m: [-1]\n",
        "start_radius_m", 3},
       {"unknown scene", "name: x\nworlds:\n  - scene:nowhere\nplanners: [hitmap]\n", "nowhere", 3},
+      {"unknown key in set", "name: x\nset:\n  map:\n    check_loopz: false\nworlds: [scene:bugtrap]\nplanners: [hitmap]\n",
+       "check_loopz", 4},
       {"bad world parameter", "name: x\nworlds: [scene:large]\nplanners: [hitmap]\ngrid:\n  world.size_m: [1]\n", "size_m", 2},
   };
   for (const auto& c : cases) {
