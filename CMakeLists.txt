@@ -13,6 +13,7 @@ option(HITMAP_WERROR "Treat warnings as errors (CI)" OFF)
 option(HITMAP_BUILD_TESTS "Build the tests" ON)
 option(HITMAP_BUILD_BENCHMARKS "Build the micro-benchmarks" ON)
 option(HITMAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HITMAP_BUILD_FUZZERS "libFuzzer targets (clang)" OFF)
 
 include(GNUInstallDirs)
 
@@ -65,6 +66,9 @@ hitmap_add_module(bench DIR experiments/bench DEPS common io world navigation pl
 
 # --- Executables, tests, benchmarks ---------------------------------------------------------------------
 add_subdirectory(experiments)
+if(HITMAP_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
 if(HITMAP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(test)

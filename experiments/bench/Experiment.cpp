@@ -125,7 +125,8 @@ std::vector<long> integerList(const Reader& r, const YAML::Node& n, const std::s
     // A few bytes must not ask for billions of entries (memory) or run past the largest integer (overflow).
     constexpr long kMaxCount = 100000;
     if (count > kMaxCount)
-      r.fail(n["count"], "'" + key + ".count' must be at most " + std::to_string(kMaxCount) + ", got " + std::to_string(count));
+      r.fail(n["count"],
+             "'" + key + ".count' must be at most " + std::to_string(kMaxCount) + ", got " + std::to_string(count));
     if (first > std::numeric_limits<long>::max() - count)
       r.fail(n["first"], "'" + key + "' runs past the largest integer (first " + std::to_string(first) + ", count " +
                              std::to_string(count) + ")");

@@ -298,6 +298,20 @@ GrayImage decodeWithOpenCv(const std::string& bytes, const std::string& image, c
   const std::string where = " (image of " + yaml + ")";
   if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
     throw Error(fileError(image, "image file is too large to decode" + where));
+  // OpenCV allocates the whole image from the header before decoding (up to 2^30 pixels): a 77-byte PNG saying
+  // 30000 x 30000 RGBA 16-bit made it allocate 7.2 GB (fuzzing found it). PNG sizes are checked against the same
+  // pixel limit as PNM first (the width and height are big-endian at bytes 16..23, in the IHDR chunk).
+  if (bytes.size() >= 24 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n", 8) == 0 && bytes.compare(12, 4, "IHDR") == 0) {
+    auto be32 = [&](std::size_t at) {
+      double v = 0.0;
+      for (std::size_t i = 0; i < 4; ++i) v = v * 256.0 + static_cast<unsigned char>(bytes[at + i]);
+      return v;
+    };
+    const double width = be32(16), height = be32(20);
+    if (width * height > kMaxPixels)
+      throw Error(fileError(image, "PNG of " + formatNumber(width) + " x " + formatNumber(height) +
+                                       " pixels is too large" + where));
+  }
   cv::Mat mat;
   try {
     const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));

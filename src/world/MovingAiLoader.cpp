@@ -175,22 +175,28 @@ World loadMovingAiWorld(const std::string& path, const Options& options) {
     throw Error(fileError(path, what.str()));
   }
 
-  World world(std::filesystem::path(path).stem().string(), path, 0.0, 0.0, static_cast<int>(h.width * k),
-              static_cast<int>(h.height * k), cell_size / static_cast<double>(k));
-  const auto top = static_cast<float>(wall_height);
-  std::size_t water = 0;
+  // The rows' count and widths are checked before the world is allocated: otherwise a few header bytes
+  // ("height 20000", "width 20000") make the loader allocate gigabytes before it notices the rows are missing.
   for (long row = 0; row < h.height; ++row) {
     const std::size_t li = h.first_row + static_cast<std::size_t>(row);
     if (li >= lines.size())
       throw Error(
           fileError(path, static_cast<int>(li) + 1,
                     "file ends after " + std::to_string(row) + " of the " + std::to_string(h.height) + " map rows"));
+    if (static_cast<long>(lines[li].size()) != h.width)
+      throw Error(fileError(path, static_cast<int>(li) + 1,
+                            "map row " + std::to_string(row) + " has " + std::to_string(lines[li].size()) +
+                                " cells, the header says width " + std::to_string(h.width)));
+  }
+
+  World world(std::filesystem::path(path).stem().string(), path, 0.0, 0.0, static_cast<int>(h.width * k),
+              static_cast<int>(h.height * k), cell_size / static_cast<double>(k));
+  const auto top = static_cast<float>(wall_height);
+  std::size_t water = 0;
+  for (long row = 0; row < h.height; ++row) {
+    const std::size_t li = h.first_row + static_cast<std::size_t>(row);
     const std::string& text = lines[li];
     const int line_no = static_cast<int>(li) + 1;
-    if (static_cast<long>(text.size()) != h.width)
-      throw Error(fileError(path, line_no,
-                            "map row " + std::to_string(row) + " has " + std::to_string(text.size()) +
-                                " cells, the header says width " + std::to_string(h.width)));
     const long iy0 = (h.height - 1 - row) * k;
     for (long col = 0; col < h.width; ++col) {
       const int pass = passability(text[static_cast<std::size_t>(col)]);

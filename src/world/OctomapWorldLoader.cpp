@@ -120,7 +120,11 @@ World loadOctomapWorld(const std::string& path, const Options& options) {
                                        "' (an .ot file needs converting to .bt)"));
 
   const BtHeader header = parseHeader(path, bytes);
-  if (header.size > 0) {
+  // OctoMap's readBinary() skips the node data of an empty tree; readBinaryData() below does not, and on data it
+  // cannot parse (at the end of the file it keeps re-reading stale bits) it recursed until the stack overflowed
+  // (fuzzing found it, with "size 0.08" read as 0). An empty tree has no voxels: refuse it here.
+  if (header.size == 0) throw Error(fileError(path, "OctoMap tree is empty (header says size 0)"));
+  {
     const std::size_t nodes = countNodes(path, bytes, header.data_offset);
     if (nodes != static_cast<std::size_t>(header.size))
       throw Error(fileError(path, "corrupt OctoMap data: header says " + std::to_string(header.size) +

@@ -6,11 +6,14 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "hitmap/common/Error.h"
 #include "hitmap/world/HeightFieldBuilder.h"
@@ -61,6 +64,60 @@ void checkBodySize(const std::string& path, const pcl::PCLPointCloud2& header, i
   }
 }
 
+// PCL's readHeader() itself resizes the cloud's buffer to WIDTH x HEIGHT x point size, so a header of a few bytes
+// could make it allocate gigabytes (fuzzing found it). This scans the header first and refuses a point count the
+// body cannot hold: binary bodies hold every byte, ascii ones at least two characters per value ("0 "), and
+// binary_compressed ones (LZF expands at most about 100 times) at most 128 times their size. Headers it cannot
+// make sense of are left to PCL, which refuses them.
+void checkPromisedSize(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::vector<std::uint64_t> sizes, counts;
+  std::uint64_t width = 0, height = 1, points = 0;
+  std::string line, data;
+  std::uint64_t header_bytes = 0;
+  while (data.empty() && std::getline(in, line)) {
+    header_bytes += line.size() + 1;
+    std::istringstream words(line);
+    std::string key;
+    if (!(words >> key) || key[0] == '#') continue;
+    std::vector<std::uint64_t>* list = key == "SIZE" ? &sizes : key == "COUNT" ? &counts : nullptr;
+    std::uint64_t v = 0;
+    if (list) {
+      while (words >> v) list->push_back(v);
+    } else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
+      if (!(words >> v)) return;
+      (key == "WIDTH" ? width : key == "HEIGHT" ? height : points) = v;
+    } else if (key == "DATA") {
+      words >> data;
+    }
+  }
+  if (data.empty() || sizes.empty()) return;
+  std::uint64_t values = 0, point_bytes = 0;
+  for (std::size_t i = 0; i < sizes.size(); ++i) {
+    const std::uint64_t count = i < counts.size() ? counts[i] : 1;
+    if (count > (1u << 24) || sizes[i] > 8) return;  // nonsense PCL refuses itself
+    values += count;
+    point_bytes += count * sizes[i];
+  }
+  std::error_code ec;
+  const std::uint64_t file_size = std::filesystem::file_size(path, ec);
+  if (ec) return;
+  const std::uint64_t body = file_size > header_bytes ? file_size - header_bytes : 0;
+  const long double promised = std::max(static_cast<long double>(width) * height, static_cast<long double>(points));
+  const long double need = data == "ascii"    ? promised * values * 2.0L - 1.0L
+                           : data == "binary" ? promised * point_bytes
+                                              : promised * point_bytes / 128.0L;
+  if (data == "binary" && promised > 0 && need > static_cast<long double>(body))  // checkBodySize's message
+    throw Error(fileError(path, "truncated binary PCD: header promises " +
+                                    std::to_string(static_cast<std::uint64_t>(promised)) + " points (" +
+                                    std::to_string(static_cast<std::uint64_t>(header_bytes + need)) +
+                                    " bytes) but the file has " + std::to_string(file_size) + " bytes"));
+  if (promised > 0 && need > static_cast<long double>(body))
+    throw Error(fileError(path, "header promises " + std::to_string(static_cast<std::uint64_t>(promised)) +
+                                    " points of " + std::to_string(point_bytes) + " bytes, more than the " +
+                                    std::to_string(body) + " bytes of " + data + " data after the header can hold"));
+}
+
 }  // namespace
 
 World loadPcdWorld(const std::string& path, const Options& options) {
@@ -80,6 +137,7 @@ World loadPcdWorld(const std::string& path, const Options& options) {
     Eigen::Quaternionf orientation;
     int version = 0, data_type = 0;
     unsigned int data_idx = 0;
+    checkPromisedSize(path);
     try {
       if (reader.readHeader(path, header, origin, orientation, version, data_type, data_idx) < 0)
         throw Error(fileError(path, "not a readable PCD file (bad or missing header)"));

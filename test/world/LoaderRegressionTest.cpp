@@ -1,0 +1,136 @@
+// Inputs the fuzz targets (fuzz/, scripts/fuzz.sh) found, minimised: each must be refused with a hitmap::Error
+// naming the file, and before the loader allocates what the few bytes ask for. The files that are fine next to
+// them still load, so the checks do not refuse good input.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "hitmap/common/Error.h"
+#include "hitmap/world/WorldLoader.h"
+
+namespace hitmap::world {
+namespace {
+
+namespace fs = std::filesystem;
+
+class LoaderRegressionTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::path(::testing::TempDir()) /
+           ("hitmap_loader_regression_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string write(const std::string& name, const std::string& text) const {
+    const fs::path p = dir_ / name;
+    std::ofstream(p, std::ios::binary) << text;
+    return p.string();
+  }
+
+  fs::path dir_;
+};
+
+// The message of the hitmap::Error f throws ("" if it throws none).
+template <class F>
+std::string errorOf(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// A header asking for 20000 x 20000 cells (3.2 GB of world) in 45 bytes: refused for the missing rows before
+// the world is allocated (the fuzzer saw malloc(1600000000)).
+TEST_F(LoaderRegressionTest, MovingAiHugeHeaderWithoutRowsIsRefusedBeforeAllocating) {
+  const std::string path = write("huge.map", "type octile\nheight 20000\nwidth 20000\nmap\n");
+  const std::string what = errorOf([&] { loadMovingAiWorld(path, Options(path)); });
+  EXPECT_EQ(what, path + ":5: file ends after 0 of the 20000 map rows");
+}
+
+TEST_F(LoaderRegressionTest, MovingAiShortRowIsRefusedWithItsLine) {
+  const std::string path = write("short.map", "type octile\nheight 2\nwidth 3\nmap\n...\n..\n");
+  const std::string what = errorOf([&] { loadMovingAiWorld(path, Options(path)); });
+  EXPECT_EQ(what, path + ":6: map row 1 has 2 cells, the header says width 3");
+  const std::string good = write("good.map", "type octile\nheight 2\nwidth 3\nmap\n..@\nT..\n");
+  const World w = loadMovingAiWorld(good, Options(good));
+  EXPECT_EQ(w.sizeX(), 3);
+  EXPECT_EQ(w.sizeY(), 2);
+  EXPECT_TRUE(w.isBlocked(2, 1));   // '@' in the first (north) row
+  EXPECT_TRUE(w.isBlocked(0, 0));   // 'T'
+  EXPECT_FALSE(w.isBlocked(1, 0));
+}
+
+// PCL's readHeader() resizes its buffer to WIDTH x HEIGHT x point size: 200 million points of 12 bytes (2.4 GB)
+// from 120 bytes. Refused before PCL sees the file.
+TEST_F(LoaderRegressionTest, PcdAsciiHeaderPromisingMorePointsThanTheBodyIsRefused) {
+  const std::string path = write("huge_ascii.pcd",
+                                 "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 200000000\n"
+                                 "HEIGHT 1\nPOINTS 200000000\nDATA ascii\n1 2 3\n");
+  const std::string what = errorOf([&] { loadPcdWorld(path, Options(path)); });
+  EXPECT_EQ(what, path + ": header promises 200000000 points of 12 bytes, more than the 6 bytes of ascii data after "
+                         "the header can hold");
+}
+
+TEST_F(LoaderRegressionTest, PcdBinaryAndCompressedHeadersPromisingTooMuchAreRefused) {
+  const std::string header = "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 100000\nHEIGHT 1000\n"
+                             "POINTS 100000000\n";
+  const std::string binary = write("huge_binary.pcd", header + "DATA binary\n" + std::string(24, '\0'));
+  EXPECT_EQ(errorOf([&] { loadPcdWorld(binary, Options(binary)); }),
+            binary + ": truncated binary PCD: header promises 100000000 points (1200000112 bytes) but the file has "
+                     "136 bytes");
+  const std::string packed = write("huge_packed.pcd", header + "DATA binary_compressed\n" + std::string(16, '\0'));
+  EXPECT_EQ(errorOf([&] { loadPcdWorld(packed, Options(packed)); }),
+            packed + ": header promises 100000000 points of 12 bytes, more than the 16 bytes of binary_compressed "
+                     "data after the header can hold");
+}
+
+TEST_F(LoaderRegressionTest, PcdThatHoldsWhatItPromisesStillLoads) {
+  // 2 x 2 points on the floor, 1 m apart, at resolution 1: four ground cells at z = 0.
+  const std::string path = write("fine.pcd",
+                                 "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 2\n"
+                                 "POINTS 4\nDATA ascii\n0.5 0.5 0\n1.5 0.5 0\n0.5 1.5 0\n1.5 1.5 0\n");
+  Options options(path);
+  options.set("resolution", "1");
+  const World w = loadPcdWorld(path, options);
+  int ground = 0;
+  for (int iy = 0; iy < w.sizeY(); ++iy)
+    for (int ix = 0; ix < w.sizeX(); ++ix)
+      if (!w.isVoid(ix, iy)) {
+        ++ground;
+        EXPECT_FLOAT_EQ(w.ground(ix, iy), 0.0f);
+      }
+  EXPECT_EQ(ground, 4);
+}
+
+// A 77-byte PNG whose header says 30000 x 30000 RGBA at 16 bit: OpenCV allocated 7.2 GB for it before decoding.
+TEST_F(LoaderRegressionTest, MapServerPngLargerThanThePixelLimitIsRefusedBeforeDecoding) {
+  std::string png("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\x75\x30\0\0\x75\x30\x10\x06\0\0\0", 29);
+  png += std::string(4, '\0') + std::string("\0\0\0\0IEND", 8) + std::string(4, '\0');  // CRCs are not checked first
+  const std::string image = write("huge.png", png);
+  const std::string yaml = write("huge.yaml",
+                                 "image: huge.png\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\n"
+                                 "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  EXPECT_EQ(errorOf([&] { loadMapServerWorld(yaml, Options(yaml)); }),
+            image + ": PNG of 30000 x 30000 pixels is too large (image of " + yaml + ")");
+}
+
+// The fuzzer's input, minimised: "size 0.08" reads as size 0, so the node check was skipped and OctoMap's reader
+// recursed over the bytes after "data" until the stack overflowed.
+TEST_F(LoaderRegressionTest, OctomapHeaderOfSizeZeroIsRefusedBeforeReadingNodes) {
+  const std::string path = write("empty.bt", std::string("# Octomap OcTree binary file\nid OcTree\nsize 0.08\nres 0.08\n"
+                                                         "data\n\xff\xff\xa0\xa0\x00\xfc", 69));
+  EXPECT_EQ(errorOf([&] { loadOctomapWorld(path, Options(path)); }),
+            path + ": OctoMap tree is empty (header says size 0)");
+}
+
+}  // namespace
+}  // namespace hitmap::world
