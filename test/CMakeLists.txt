@@ -42,7 +42,7 @@ hitmap_add_tests(bench hitmap::bench)
 hitmap_add_tests(conformance hitmap::navigation)
 hitmap_add_tests(cli hitmap::common nlohmann_json::nlohmann_json hitmap_ext_pcl hitmap_ext_octomap)
 # Tests that run the hitmap binary need it built first.
-foreach(t CliTest SnapshotTest MappingBenchTest ConfigTest QueryBenchTest NavigateTest BenchCommandTest)
+foreach(t CliTest SnapshotTest MappingBenchTest ConfigTest QueryBenchTest NavigateTest BenchCommandTest DeterminismTest)
   if(TARGET ${t})
     add_dependencies(${t} hitmap_cli)
   endif()
