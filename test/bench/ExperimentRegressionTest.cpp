@@ -3,41 +3,23 @@
 // seed range past the largest integer (signed overflow). Each is refused with "FILE:LINE: what".
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
-#include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "hitmap/bench/Experiment.h"
 #include "hitmap/bench/RunMatrix.h"
 #include "hitmap/common/Error.h"
+#include "support/Expect.h"
 
 namespace hitmap::bench {
 namespace {
 
-namespace fs = std::filesystem;
-
+// The files of this program's tests (one directory, removed at exit).
 std::string writeFile(const std::string& name, const std::string& text) {
-  static const fs::path dir = [] {
-    const fs::path d = fs::path(::testing::TempDir()) / ("hitmap_experiment_regression_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  const fs::path p = dir / name;
-  std::ofstream(p) << text;
-  return p.string();
+  static const test::ScratchDir dir;
+  return dir.write(name, text);
 }
 
-template <class F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::errorOf;
 
 TEST(ExperimentRegressionTest, SeedCountBeyondTheLimitIsRefused) {
   const std::string path = writeFile("many_seeds.yaml",

@@ -3,11 +3,7 @@
 // and the OMPL log format read back as written.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <filesystem>
-#include <fstream>
 #include <set>
 #include <string>
 
@@ -15,37 +11,18 @@
 #include "hitmap/bench/RunMatrix.h"
 #include "hitmap/common/Error.h"
 #include "hitmap/navigation/BenchmarkLog.h"
+#include "support/Expect.h"
 
 namespace hitmap::bench {
 namespace {
 
-namespace fs = std::filesystem;
-
-fs::path scratch() {
-  static const fs::path d = [] {
-    auto p = fs::temp_directory_path() / ("hitmap_experiment_test_" + std::to_string(::getpid()));
-    fs::create_directories(p);
-    return p;
-  }();
-  return d;
-}
-
+// The files of this program's tests (one directory, removed at exit).
 std::string writeFile(const std::string& name, const std::string& text) {
-  const fs::path p = scratch() / name;
-  std::ofstream(p) << text;
-  return p.string();
+  static const test::ScratchDir dir;
+  return dir.write(name, text);
 }
 
-// The message of the hitmap::Error f throws ("" if none).
-template <class F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::errorOf;
 
 const char* kAblation = R"(name: ablation
 max_frames: 50

@@ -3,50 +3,22 @@
 // them still load, so the checks do not refuse good input.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
-#include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "hitmap/common/Error.h"
 #include "hitmap/world/WorldLoader.h"
+#include "support/Expect.h"
 
 namespace hitmap::world {
 namespace {
 
-namespace fs = std::filesystem;
-
 class LoaderRegressionTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::path(::testing::TempDir()) /
-           ("hitmap_loader_regression_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& text) const {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
-
-  fs::path dir_;
+  std::string write(const std::string& name, const std::string& text) const { return scratch_.write(name, text); }
+  test::ScratchDir scratch_;
 };
 
-// The message of the hitmap::Error f throws ("" if it throws none).
-template <class F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::errorOf;
 
 // A header asking for 20000 x 20000 cells (3.2 GB of world) in 45 bytes: refused for the missing rows before
 // the world is allocated (the fuzzer saw malloc(1600000000)).
