@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Soak run (issue 7; not in the default suite): a long drifted patrol round the ring road of the `large` scene with
+# place recognition (a loop closure every lap), then a report of what must hold: no crash, no collision, active
+# memory bounded, stored memory against the explored area. Usage: scripts/soak.sh [FRAMES] [SIZE_M] [OUT]
+# (defaults 20000 frames, 100 m, results/soak). Needs the build (scripts/build.sh build).
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+frames=${1:-20000}
+size=${2:-100}
+out=${3:-$root/results/soak}
+far=$(awk -v s="$size" 'BEGIN { print s - 3 }')
+via=()
+for lap in $(seq 1 40); do  # more laps than the frames allow: the run ends by timeout, mid-patrol
+  via+=(--via "$far,3" --via "$far,$far" --via "3,$far" --via "3,3")
+done
+mkdir -p "$out"
+start=$(date +%s)
+"$root/build/bin/hitmap" navigate --world "scene:large?size_m=$size" --start 3,3,0 "${via[@]}" --goal "$far,3" \
+  --max-frames "$frames" --set episode.place_recognition=true --set episode.drift.trans_noise_per_m=0.01 \
+  --set episode.drift.rot_noise_per_m=0.002 --set episode.goal_tolerance_m=1.5 --set episode.stuck_window_s=120 \
+  --out "$out" > "$out/stdout.txt"
+echo "soak: $(( $(date +%s) - start )) s of wall time"
+/usr/bin/python3 "$root/scripts/soak_report.py" "$out"
