@@ -37,7 +37,10 @@ class SeenMask {
   static constexpr int kTileBits = 6;  // 64 cells
   static constexpr int kTile = 1 << kTileBits;
   using Tile = std::vector<std::uint64_t>;  // kTile rows of one 64-bit word
-  static std::int64_t key(std::int64_t tx, std::int64_t ty) { return (tx << 32) ^ (ty & 0xffffffff); }
+  // The shift is done unsigned: a negative tile index shifted left is undefined behaviour (UBSan found it).
+  static std::int64_t key(std::int64_t tx, std::int64_t ty) {
+    return static_cast<std::int64_t>(static_cast<std::uint64_t>(tx) << 32) ^ (ty & 0xffffffff);
+  }
   void checkResolution(const WindowGrid& grid);
 
   std::unordered_map<std::int64_t, Tile> tiles_;
