@@ -68,7 +68,6 @@ std::string withWorldParameters(const std::string& uri, const Assignments& a) {
   return out;
 }
 
-std::string numberText(double v) { return formatNumber(v); }
 
 }  // namespace
 
@@ -153,12 +152,12 @@ RunMatrix expandMatrix(const Experiment& e) {
           for (const auto& [k, v] : own) addSet(k, v);
           if (world.start) {
             std::string s, g2;
-            for (double x : *world.start) s += (s.empty() ? "" : ",") + numberText(x);
-            for (double x : *world.goal) g2 += (g2.empty() ? "" : ",") + numberText(x);
+            for (double x : *world.start) s += (s.empty() ? "" : ",") + formatNumber(x);
+            for (double x : *world.goal) g2 += (g2.empty() ? "" : ",") + formatNumber(x);
             r.args.insert(r.args.end(), {"--start", s, "--goal", g2});
           }
           for (const auto& point : world.via)
-            r.args.insert(r.args.end(), {"--via", numberText(point[0]) + "," + numberText(point[1])});
+            r.args.insert(r.args.end(), {"--via", formatNumber(point[0]) + "," + formatNumber(point[1])});
           if (!world.scen.empty()) r.args.insert(r.args.end(), {"--scen", world.scen, "--query", std::to_string(world.query)});
           by_dir.emplace(dir, r.index);
           runs.push_back(r.index);

@@ -334,7 +334,6 @@ void buildDatabase(const std::vector<std::string>& logs, const std::string& data
                                            "see scripts/install-deps.sh)");
   const std::string tmp = database + ".tmp." + std::to_string(::getpid());
   fs::remove(tmp);
-  volatile std::sig_atomic_t never = 0;
   ProcessPool pool(1);
   ProcessPool::Job job;
   job.argv = {tool};
@@ -344,7 +343,7 @@ void buildDatabase(const std::vector<std::string>& logs, const std::string& data
   job.stderr_path = tmp + ".err";
   pool.start(job);
   ProcessPool::Finished f;
-  while (!pool.waitOne(f) && !never) {
+  while (!pool.waitOne(f)) {  // false only when a signal interrupted the wait: wait on
   }
   const std::string err = lastLine(readFile(job.stderr_path));
   fs::remove(job.stdout_path);
