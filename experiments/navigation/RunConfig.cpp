@@ -31,7 +31,6 @@ RunConfig runProfile(const std::string& name) {
   } else {
     throw Error("--profile '" + name + "' is not a profile (expected sim or real)");
   }
-  m.local_area.hops = 1000;  // the whole topology (see HiTMapPlanner)
   m.mapper.inflation.robot_radius_m = c.episode.robot.radius_m + 0.5 * m.mapper.elevation.resolution_m + 0.02;
   c.episode.max_frames = 1500;
   return c;

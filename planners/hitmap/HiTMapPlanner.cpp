@@ -38,11 +38,13 @@ HiTMapPlanner::HiTMapPlanner(const Params& p)
     throw Error("HiTMapPlanner: goal_distance must be euclidean or known_walls, got '" + p.goal_distance + "'");
   if (!(p.w_d >= 0.0) || !(p.w_l >= 0.0) || !std::isfinite(p.w_d) || !std::isfinite(p.w_l) || p.w_d + p.w_l <= 0.0)
     throw Error("HiTMapPlanner: w_d and w_l must be finite, >= 0 and not both 0");
+  if (!(p.hidden_start_penalty_m >= 0.0) || !std::isfinite(p.hidden_start_penalty_m))
+    throw Error("HiTMapPlanner: hidden_start_penalty_m must be finite and >= 0");
   if (!(p.goal_radius_m > 0.0) || !(p.start_radius_m > 0.0))
     throw Error("HiTMapPlanner: goal_radius_m and start_radius_m must be > 0");
   if (p.blocked_frames < 1 || p.stall_frames < 1)
     throw Error("HiTMapPlanner: blocked_frames and stall_frames must be >= 1");
-  if (p.hold_frames < 0) throw Error("HiTMapPlanner: hold_frames must be >= 0");
+  if (p.hold_frames < 0 || p.look_frames < 0) throw Error("HiTMapPlanner: hold_frames and look_frames must be >= 0");
   if (!(p.give_up_radius_m >= 0.0) || !std::isfinite(p.give_up_radius_m))
     throw Error("HiTMapPlanner: give_up_radius_m must be finite and >= 0");
   if (!(p.arrive_radius_m >= 0.0) || !std::isfinite(p.arrive_radius_m))
@@ -54,10 +56,12 @@ void bindParams(io::ParamTable& t, const std::string& prefix, HiTMapPlanner::Par
   HITMAP_PARAM(t, prefix, p, w_l, "weight of the frontier's distance to the last chosen frontier (paper 0.2)");
   HITMAP_PARAM(t, prefix, p, goal_radius_m, "a reachable node this near the goal makes the goal known (backtrace)");
   HITMAP_PARAM(t, prefix, p, start_radius_m, "how far the robot's node may be");
+  HITMAP_PARAM(t, prefix, p, hidden_start_penalty_m, "extra cost of a start node the robot reaches only across hidden cells");
   HITMAP_PARAM(t, prefix, p, min_frontier_distance_m, "frontier nodes nearer to the robot are not candidates");
   HITMAP_PARAM(t, prefix, p, blocked_frames, "frames blocked in a row before the chosen frontier is given up");
   HITMAP_PARAM(t, prefix, p, give_up_radius_m, "frontier nodes this near a given-up one are not chosen again");
   HITMAP_PARAM(t, prefix, p, arrive_radius_m, "the chosen frontier is given up once the robot is this near it");
+  HITMAP_PARAM(t, prefix, p, look_frames, "frames the robot turns to look when its path is cut at hidden cells beside it");
   HITMAP_PARAM(t, prefix, p, stall_frames, "... or once the robot stayed within 0.3 m this many frames driving to it");
   HITMAP_PARAM(t, prefix, p, hold_frames, "frames the last path is kept when its frontier drops out of the graph");
   t.addChoice(io::ParamTable::join(prefix, "goal_distance"), &p.goal_distance, {"euclidean", "known_walls"},
@@ -82,6 +86,18 @@ Plan HiTMapPlanner::step(const PlannerInput& in) {
   blocked_ = in.last_control.status == Control::Blocked ? blocked_ + 1 : 0;
   const bool stopped_at_cut = in.last_control.cut && in.last_control.status == Control::Reached;
   const Vec2 robot = in.T_O_B.translation();
+  // A path cut right at the robot (hidden cells beside it): turn on the spot to look at them first, for look_frames
+  // frames at this spot, before the frontier is given up - the cells are often only out of the camera's view, and
+  // every other path from here would be cut the same way.
+  if ((robot - look_spot_).norm() > kStallRadiusM) {
+    looked_ = 0;
+    look_spot_ = robot;
+  }
+  if (last_frontier_ && stopped_at_cut && (in.last_control.cut_at_O - robot).norm() <= kStallRadiusM &&
+      looked_ < params_.look_frames) {
+    ++looked_;
+    return plan;
+  }
   const bool arrived = last_frontier_ && (*last_frontier_ - robot).norm() <= params_.arrive_radius_m;
   const bool stalled = last_frontier_ && watch_.stalled(robot, kStallRadiusM, params_.stall_frames);
   if (last_frontier_ && (blocked_ >= params_.blocked_frames || stopped_at_cut || arrived || stalled)) {
@@ -124,18 +140,23 @@ Plan HiTMapPlanner::step(const PlannerInput& in) {
     from = occupancy.grid.cellCenter(static_cast<int>(c % occupancy.grid.size), static_cast<int>(c / occupancy.grid.size));
   }
   const double step_out_m = (from - robot).norm();
+  // A node whose segment crosses hidden cells (free only on the optimistic mask) costs hidden_start_penalty_m more:
+  // the controller checks paths on the cautious mask and cuts such a one at the robot, which then stops there.
   std::vector<topology::LocalArea::Start> starts;
   for (std::size_t n = 0; n < nodes.size(); ++n) {
     const double d = step_out_m + (nodes[n].position_O - from).norm();
-    if (d <= params_.start_radius_m + step_out_m &&
-        map::segmentIsFree(occupancy, from, nodes[n].position_O, /*optimistic=*/true))
-      starts.push_back({static_cast<std::uint32_t>(n), d});
+    if (d > params_.start_radius_m + step_out_m || !map::segmentIsFree(occupancy, from, nodes[n].position_O, /*optimistic=*/true))
+      continue;
+    const bool hidden = !map::segmentIsFree(occupancy, from, nodes[n].position_O, map::FreeMask::Cautious);
+    starts.push_back({static_cast<std::uint32_t>(n), d + (hidden ? params_.hidden_start_penalty_m : 0.0)});
   }
   if (starts.empty()) return plan;
-  const std::vector<std::uint8_t> reach = area.reachableFrom(starts);
+  // One search over the local area gives every node's cost from the robot (what it reaches, where the route
+  // beyond starts); the path to the one chosen is an A* of its own (its ties broken towards the target).
+  area.costsFrom(starts, cost_);
+  auto reached = [&](std::size_t n) { return std::isfinite(cost_[n]); };
   std::vector<std::uint8_t> is_start(nodes.size(), 0);
   for (const auto& s : starts) is_start[s.node] = 1;
-  double best = std::numeric_limits<double>::infinity();
 
   auto pathTo = [&](std::uint32_t target) {
     const auto ids = area.shortestPath(starts, target);
@@ -146,39 +167,86 @@ Plan HiTMapPlanner::step(const PlannerInput& in) {
     for (std::uint32_t id : ids) w.push_back(nodes[id].position_O);
     return w;
   };
+  searchBeyond(*in.map, area);
+  // The way to a target beyond the local area: the local path to the exit the component route leaves by, then
+  // the vertex across (one roadmap edge further; the next frames' local areas take the rest).
+  auto routeTo = [&](const FarTarget& t) {
+    std::uint32_t exit = 0;
+    Vec2 across = Vec2::Zero();
+    if (!routeExit(*in.map, area, t, exit, across)) return std::vector<Vec2>();
+    std::vector<Vec2> w = pathTo(exit);
+    w.push_back(across);
+    return w;
+  };
 
-  // Backtrace: the goal is in the known roadmap.
+  // Backtrace: the goal is in the known roadmap, in the local area or beyond it.
   int goal_node = -1;
-  best = std::numeric_limits<double>::infinity();
+  double best = std::numeric_limits<double>::infinity();
   for (std::size_t n = 0; n < nodes.size(); ++n) {
     const double d = (nodes[n].position_O - in.goal_O).norm();
-    if (reach[n] && d <= params_.goal_radius_m && d < best) {
+    if (reached(n) && d <= params_.goal_radius_m && d < best) {
       best = d;
       goal_node = static_cast<int>(n);
     }
   }
-  if (goal_node >= 0 && backtrace_pause_ == 0) {
-    plan.waypoints_O = pathTo(static_cast<std::uint32_t>(goal_node));
-    plan.waypoints_O.push_back(in.goal_O);
-    plan.mode = "backtrace";
-    backtracing_ = true;
-    return plan;
+  if (backtrace_pause_ == 0) {
+    std::optional<FarTarget> far_goal;
+    if (goal_node < 0) far_goal = farGoal(*in.map, area, in.goal_O);
+    if (goal_node >= 0 || far_goal) {
+      plan.waypoints_O = goal_node >= 0 ? pathTo(static_cast<std::uint32_t>(goal_node)) : routeTo(*far_goal);
+      if (goal_node >= 0) plan.waypoints_O.push_back(in.goal_O);
+      plan.mode = "backtrace";
+      backtracing_ = true;
+      if (!plan.waypoints_O.empty()) return plan;
+      plan.mode = "none";
+      backtracing_ = false;
+    }
   }
 
-  // Explore: the frontier utility.
+  // Explore: the frontier utility over the local area's reachable frontier nodes and the frozen frontier vertices
+  // of the components the robot reaches beyond it.
   candidates_.clear();
-  candidate_points_.clear();
   bool current_found = false;
-  for (std::size_t n = 0; n < nodes.size(); ++n) {
-    if (!reach[n] || !nodes[n].frontier || is_start[n]) continue;
-    const Vec2& f = nodes[n].position_O;
+  auto utility = [&](const Vec2& f, double goal_distance) {
+    return params_.w_d * goal_distance + (last_frontier_ ? params_.w_l * (*last_frontier_ - f).norm() : 0.0);
+  };
+  double bound = std::numeric_limits<double>::infinity();  // the best Euclidean utility considered so far
+  auto consider = [&](const Vec2& f, std::uint32_t node, const FarTarget& target) {
     // The node of the frontier being driven to (it may shift by a cell as the roadmap is re-placed) stays a candidate.
     const bool current = last_frontier_ && (*last_frontier_ - f).norm() <= kSameNodeM;
-    if ((!current && (f - robot).norm() < params_.min_frontier_distance_m) || givenUp(f)) continue;
+    if ((!current && (f - robot).norm() < params_.min_frontier_distance_m) || givenUp(f)) return;
     current_found = current_found || current;
-    candidates_.push_back(static_cast<std::uint32_t>(n));
-    candidate_points_.push_back(f);
+    candidates_.push_back({f, node, target});
+    bound = std::min(bound, utility(f, (f - in.goal_O).norm()));
+  };
+  for (std::size_t n = 0; n < nodes.size(); ++n)
+    if (reached(n) && nodes[n].frontier && !is_start[n])
+      consider(nodes[n].position_O, static_cast<std::uint32_t>(n), FarTarget{});
+  // Frontier vertices beyond the local area, component by component in the order of a lower bound of their
+  // utility (no vertex of a component is nearer to the goal, or to F_last, than its centroid less its radius):
+  // once the bound reaches the best utility found, the rest cannot win and is not read, so the work does not grow
+  // with the frontier left behind. With known_walls dist(F, goal) is a path length, which the bound does not
+  // cover: every component is read. A component that may hold the frontier being driven to is read always.
+  const topology::ComponentGraph& graph = in.map->components();
+  far_order_.clear();
+  for (std::uint32_t c = 0; c < graph.componentCount(); ++c) {
+    const auto& comp = graph.component(c);
+    if (comp.frontiers.empty() || !beyond(*in.map, area, c)) continue;
+    const Vec2& centre = centroids_O_[c];
+    const double b = known_walls_ ? 0.0
+                                  : params_.w_d * std::max(0.0, (centre - in.goal_O).norm() - comp.radius_m) +
+                                        (last_frontier_ ? params_.w_l * std::max(0.0, (centre - *last_frontier_).norm() - comp.radius_m) : 0.0);
+    far_order_.push_back({b, c});
   }
+  std::sort(far_order_.begin(), far_order_.end());
+  for (const auto& [b, c] : far_order_) {
+    const auto& comp = graph.component(c);
+    const bool may_hold_current = last_frontier_ && (centroids_O_[c] - *last_frontier_).norm() <= comp.radius_m + kSameNodeM;
+    if (!known_walls_ && b >= bound && !may_hold_current) continue;
+    for (const FarTarget& t : farFrontiers(*in.map, c)) consider(t.position_O, topology::LocalArea::kNoNode, t);
+  }
+  candidate_points_.resize(candidates_.size());
+  for (std::size_t i = 0; i < candidates_.size(); ++i) candidate_points_[i] = candidates_[i].position_O;
   goal_distances_.assign(candidate_points_.size(), std::numeric_limits<double>::infinity());
   if (known_walls_) walls_.goalDistances(in.goal_O, candidate_points_, goal_distances_);
   if (std::none_of(goal_distances_.begin(), goal_distances_.end(), [](double d) { return std::isfinite(d); }))
@@ -187,10 +255,10 @@ Plan HiTMapPlanner::step(const PlannerInput& in) {
   best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < candidates_.size(); ++i) {
     const Vec2& f = candidate_points_[i];
-    const double u = params_.w_d * goal_distances_[i] + (last_frontier_ ? params_.w_l * (*last_frontier_ - f).norm() : 0.0);
+    const double u = utility(f, goal_distances_[i]);
     if (u < best) {
       best = u;
-      chosen = static_cast<int>(candidates_[i]);
+      chosen = static_cast<int>(i);
     }
   }
   // The frontier being driven to dropped out of the graph (an edge through a narrow door flickers as the cells at its
@@ -206,11 +274,102 @@ Plan HiTMapPlanner::step(const PlannerInput& in) {
     last_path_.clear();
     return plan;
   }
-  last_frontier_ = nodes[static_cast<std::size_t>(chosen)].position_O;
-  plan.waypoints_O = pathTo(static_cast<std::uint32_t>(chosen));
+  const Candidate& c = candidates_[static_cast<std::size_t>(chosen)];
+  last_frontier_ = c.position_O;
+  plan.waypoints_O = c.node != topology::LocalArea::kNoNode ? pathTo(c.node) : routeTo(c.far);
   plan.mode = "explore";
   last_path_ = plan.waypoints_O;
   return plan;
+}
+
+void HiTMapPlanner::searchBeyond(const HiTMap& map, const topology::LocalArea& area) {
+  const topology::ComponentGraph& graph = map.components();
+  graph.centroidsInOdometry(map.topology(), centroids_O_);
+  // The components the robot reaches inside the local area start the search, each at its cheapest node.
+  std::vector<topology::ComponentGraph::Start> starts;
+  const auto& nodes = area.nodes();
+  for (std::size_t n = 0; n < nodes.size(); ++n) {
+    if (!std::isfinite(cost_[n]) || nodes[n].ref.isLive()) continue;
+    const std::int64_t c = graph.componentOf(nodes[n].ref.submap, nodes[n].ref.index);
+    if (c >= 0) starts.push_back({static_cast<std::uint32_t>(c), cost_[n]});
+  }
+  graph.search(starts, centroids_O_, component_cost_, component_parent_);
+}
+
+bool HiTMapPlanner::beyond(const HiTMap& map, const topology::LocalArea& area, std::uint32_t c) const {
+  return std::isfinite(component_cost_[c]) && !area.hasSubmap(map.components().component(c).submap);
+}
+
+std::optional<HiTMapPlanner::FarTarget> HiTMapPlanner::farGoal(const HiTMap& map, const topology::LocalArea& area,
+                                                               const Vec2& goal_O) const {
+  const topology::ComponentGraph& graph = map.components();
+  std::optional<FarTarget> best;
+  double best_d = params_.goal_radius_m;
+  for (std::uint32_t c = 0; c < graph.componentCount(); ++c) {
+    const auto& comp = graph.component(c);
+    if (!beyond(map, area, c) || (centroids_O_[c] - goal_O).norm() > comp.radius_m + params_.goal_radius_m) continue;
+    const auto submap = map.topology().submap(comp.submap);
+    const Pose2 T_O_M = map.topology().anchorInOdometry(comp.submap);
+    for (std::uint32_t i = 0; i < submap->vertexCount(); ++i) {
+      if (graph.componentOf(comp.submap, i) != c) continue;
+      const Vec2 p = T_O_M * submap->positionInAnchor(i);
+      const double d = (p - goal_O).norm();
+      if (d <= best_d) {
+        best_d = d;
+        best = FarTarget{c, i, p};
+      }
+    }
+  }
+  return best;
+}
+
+std::vector<HiTMapPlanner::FarTarget> HiTMapPlanner::farFrontiers(const HiTMap& map, std::uint32_t c) const {
+  std::vector<FarTarget> out;
+  const auto& comp = map.components().component(c);
+  const auto submap = map.topology().submap(comp.submap);
+  const Pose2 T_O_M = map.topology().anchorInOdometry(comp.submap);
+  for (std::uint32_t i : comp.frontiers)
+    if (map.topology().isFrontier(comp.submap, i)) out.push_back({c, i, T_O_M * submap->positionInAnchor(i)});
+  return out;
+}
+
+bool HiTMapPlanner::routeExit(const HiTMap& map, const topology::LocalArea& area, const FarTarget& target,
+                              std::uint32_t& exit, Vec2& across_O) const {
+  const topology::ComponentGraph& graph = map.components();
+  const topology::Topology& topology = map.topology();
+  // The route, target back to a start; `next` is the first component on it outside the local area, `inside` the
+  // one before it (a start lies in the local area, so there is one).
+  std::vector<std::uint32_t> route;
+  for (std::uint32_t c = target.component; c != topology::ComponentGraph::kNone; c = component_parent_[c]) route.push_back(c);
+  std::reverse(route.begin(), route.end());
+  std::size_t j = 0;
+  while (j < route.size() && area.hasSubmap(graph.component(route[j]).submap)) ++j;
+  if (j == 0 || j == route.size()) return false;
+  const std::uint32_t inside = route[j - 1], next = route[j];
+  const int s_in = graph.component(inside).submap, s_next = graph.component(next).submap;
+  // Exits: the reached vertices of `inside` with a roadmap edge into `next`; the cheapest counting the way on,
+  // straight to the target when `next` holds it, else to `next`'s centroid.
+  const Vec2 onward = next == target.component ? target.position_O : centroids_O_[next];
+  double best = std::numeric_limits<double>::infinity();
+  for (std::uint32_t l : topology.linksOf(s_in)) {
+    const topology::SubmapLink& link = topology.links()[l];
+    if (link.a != s_next && link.b != s_next) continue;
+    for (const auto& [ia, ib] : link.pairs) {
+      const std::uint32_t i_in = link.a == s_in ? ia : ib, i_next = link.a == s_in ? ib : ia;
+      if (graph.componentOf(s_in, i_in) != inside || graph.componentOf(s_next, i_next) != next) continue;
+      const std::int64_t n = area.nodeOf(s_in, i_in);
+      if (n < 0 || !std::isfinite(cost_[static_cast<std::size_t>(n)])) continue;
+      const Vec2 p_next = topology.positionInOdometry(s_next, i_next);
+      const Vec2& p_in = area.nodes()[static_cast<std::size_t>(n)].position_O;
+      const double total = cost_[static_cast<std::size_t>(n)] + (p_next - p_in).norm() + (onward - p_next).norm();
+      if (total < best) {
+        best = total;
+        exit = static_cast<std::uint32_t>(n);
+        across_O = p_next;
+      }
+    }
+  }
+  return std::isfinite(best);
 }
 
 }  // namespace hitmap::planners

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hitmap/io/ParamTable.h"
@@ -21,9 +22,12 @@ namespace hitmap::planners {
 // map, each at its distance (LocalArea::shortestPath with several starts); a robot inside an inflated margin steps
 // out to the nearest free cell first. Frontier nodes nearer than min_frontier_distance_m are skipped, except the
 // one being driven to. No node or no frontier reachable: an empty plan (the robot turns on the spot).
-// Where it differs from the paper: the A* runs over the merged local area (current submap and its neighbours
-// within the local area's hops) rather than over the topology first and the local area second; with hops large
-// enough to hold the explored submaps the two give the same path. The paper does not say what becomes of a
+// Two levels, as the paper's: the local area (current submap, its topological neighbours, the submaps in the
+// local map's window, the live roadmap) is searched from the robot's nodes in full; a target beyond it (the goal
+// near a vertex of a far submap, a frozen frontier vertex there) is reached through the ComponentGraph - the
+// route over the components of the frozen submaps - by driving to the local area's exit that route leaves by,
+// re-planned every frame as the local area moves along. The work per frame is bounded by the local area and
+// the number of components, never by the explored area's vertices. The paper does not say what becomes of a
 // frontier the robot cannot clear; here it is given up (Params: arrived, blocked, stalled, or cut at hidden space),
 // and a frontier that drops out of the graph for a few frames is still driven to (hold_frames). Without these the
 // robot shuttles between frontiers in the bug trap and at the rooms' doors (issue 5 notes).
@@ -33,11 +37,21 @@ namespace hitmap::planners {
 // for any candidate (the seen walls enclose the goal), the Euclidean distance ranks them.
 class HiTMapPlanner : public ExplorationPlanner {
  public:
+  // A frozen vertex beyond the local area, reached through the component graph.
+  struct FarTarget {
+    std::uint32_t component = 0xffffffffu;
+    std::uint32_t index = 0;  // the vertex in its submap
+    Vec2 position_O = Vec2::Zero();
+  };
+
   struct Params {
     double w_d = 0.8;              // paper
     double w_l = 0.2;              // paper
     double goal_radius_m = 0.45;   // a node this close to the goal makes it known (about one lattice diagonal)
     double start_radius_m = 0.6;   // how far the robot's node may be
+    // A start node whose straight segment from the robot is free only on the optimistic mask (it crosses cells the
+    // cautious mask hides) costs this much more: the controller would cut that path at the robot.
+    double hidden_start_penalty_m = 1.0;
     // Frontier nodes nearer than this are not candidates: the cells around and under the robot stay unknown to a
     // forward camera that sees nothing nearer than 0.4 m, so a frontier there never clears by going to it.
     double min_frontier_distance_m = 1.0;
@@ -58,6 +72,9 @@ class HiTMapPlanner : public ExplorationPlanner {
     // When the chosen frontier drops out of the reachable graph, the last path is kept for up to hold_frames frames
     // (the controller still checks every arc on the local map).
     int hold_frames = 10;
+    // When the controller cut the path at hidden cells right beside the robot, it first turns on the spot (an empty
+    // plan) for up to look_frames frames to see them, then gives the frontier up.
+    int look_frames = 8;
     // dist(F, goal): "euclidean" (paper) or "known_walls" (around the walls seen so far, ObstacleMemory).
     std::string goal_distance = "euclidean";
     double known_walls_cell_m = 0.3;        // ObstacleMemory's coarse cell
@@ -77,6 +94,8 @@ class HiTMapPlanner : public ExplorationPlanner {
     backtrace_watch_ = MotionWatch();
     backtracing_ = false;
     backtrace_pause_ = 0;
+    looked_ = 0;
+    look_spot_ = Vec2::Zero();
     walls_.clear();
   }
   std::size_t memoryBytes() const override { return known_walls_ ? walls_.memoryBytes() : 0; }
@@ -85,6 +104,22 @@ class HiTMapPlanner : public ExplorationPlanner {
   const ObstacleMemory& knownWalls() const { return walls_; }
 
  private:
+  struct Candidate {
+    Vec2 position_O = Vec2::Zero();
+    std::uint32_t node = 0;  // in the local area, or LocalArea::kNoNode for a far one
+    FarTarget far;
+  };
+  // The component graph searched from the components the robot reaches in the local area (cost_ set).
+  void searchBeyond(const HiTMap& map, const topology::LocalArea& area);
+  // Component c is reached and lies outside the local area.
+  bool beyond(const HiTMap& map, const topology::LocalArea& area, std::uint32_t c) const;
+  std::optional<FarTarget> farGoal(const HiTMap& map, const topology::LocalArea& area, const Vec2& goal_O) const;
+  // The frontier vertices of component c not cleared.
+  std::vector<FarTarget> farFrontiers(const HiTMap& map, std::uint32_t c) const;
+  // The local-area node the route to target leaves by, and the vertex across its edge (false: no way).
+  bool routeExit(const HiTMap& map, const topology::LocalArea& area, const FarTarget& target, std::uint32_t& exit,
+                 Vec2& across_O) const;
+
   Params params_;
   std::optional<Vec2> last_frontier_;
   std::vector<Vec2> given_up_;
@@ -95,10 +130,19 @@ class HiTMapPlanner : public ExplorationPlanner {
   MotionWatch backtrace_watch_;  // stalls while backtracing
   bool backtracing_ = false;     // the last plan was a backtrace
   int backtrace_pause_ = 0;      // frames left without backtrace after a stall
+  int looked_ = 0;               // frames turned to look at look_spot_ (where a path was cut at the robot)
+  Vec2 look_spot_ = Vec2::Zero();
   bool known_walls_ = false;     // goal_distance == "known_walls"
   ObstacleMemory walls_;
   PlannerTimes times_;
-  std::vector<std::uint32_t> candidates_;  // scratch: this frame's frontier candidates
+  // Scratch of one step: the local area's costs from the robot, the component graph's costs and parents, the
+  // components' centroids in O, this frame's frontier candidates.
+  std::vector<double> cost_;
+  std::vector<double> component_cost_;
+  std::vector<std::uint32_t> component_parent_;
+  std::vector<Vec2> centroids_O_;
+  std::vector<Candidate> candidates_;
+  std::vector<std::pair<double, std::uint32_t>> far_order_;  // (utility bound, component)
   std::vector<Vec2> candidate_points_;
   std::vector<double> goal_distances_;
 };

@@ -40,6 +40,7 @@ const HiTMapFrame& HiTMap::update(const pcl::PointCloud<pcl::PointXYZ>& cloud_S,
 
   stage = Timer();
   topology_.freeze(ru);
+  components_.update(topology_);
   frame_.topology_ms = advance_ms + stage.elapsedMs();
 
   if (candidate && candidate->submap_id >= 0 && candidate->submap_id < frame_.submap_id &&
@@ -76,7 +77,8 @@ const HiTMapFrame& HiTMap::update(const pcl::PointCloud<pcl::PointXYZ>& cloud_S,
 }
 
 const topology::LocalArea& HiTMap::localArea() {
-  local_area_.build(topology_, roadmap_, &occupancy_);
+  local_area_.build(topology_, roadmap_, &occupancy_, &components_);
+  components_.pruneFrontiers(topology_, local_area_.submaps());
   return local_area_;
 }
 
@@ -89,7 +91,7 @@ HiTMapMemory HiTMap::memory() const {
   m.occupancy = occupancy_.memoryBytes();
   m.roadmap = roadmap_.memoryBytes();
   m.local_area = local_area_.memoryBytes();
-  m.topology = topology_.memoryBytes();
+  m.topology = topology_.memoryBytes() + components_.memoryBytes();
   m.seen = mapper_.seen().memoryBytes();
   return m;
 }

@@ -13,6 +13,7 @@
 #include "hitmap/hitmap/LocalMapper.h"
 #include "hitmap/map/OccupancyGrid.h"
 #include "hitmap/roadmap/Roadmap.h"
+#include "hitmap/topology/ComponentGraph.h"
 #include "hitmap/topology/LocalArea.h"
 #include "hitmap/topology/LoopValidator.h"
 #include "hitmap/topology/Topology.h"
@@ -87,12 +88,14 @@ class HiTMap {
   const map::OccupancyGrid& occupancy() const { return occupancy_; }
   const roadmap::Roadmap& roadmap() const { return roadmap_; }
   const topology::Topology& topology() const { return topology_; }
+  // The frozen submaps' roadmap components and their joins (the global planning level).
+  const topology::ComponentGraph& components() const { return components_; }
   const roadmap::EdgeValidator& edgeValidator() const { return edge_validator_; }
   const HiTMapFrame& lastFrame() const { return frame_; }
   // The current submap's id (-1 before the first update).
   int currentSubmap() const { return topology_.currentId(); }
 
-  // Builds and returns the planning graph (live roadmap + current submap + neighbours).
+  // Builds and returns the planning graph (live roadmap + current submap + neighbours + submaps in the window).
   const topology::LocalArea& localArea();
 
   HiTMapMemory memory() const;
@@ -104,6 +107,7 @@ class HiTMap {
   roadmap::GridEdgeValidator edge_validator_;
   roadmap::Roadmap roadmap_;
   topology::Topology topology_;
+  topology::ComponentGraph components_;
   topology::LocalArea local_area_;
   topology::LoopValidator loop_validator_;
   std::set<std::pair<int, int>> loops_seen_;

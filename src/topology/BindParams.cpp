@@ -25,6 +25,7 @@ void bindParams(io::ParamTable& t, const std::string& prefix, PoseGraph::Params&
 void bindParams(io::ParamTable& t, const std::string& prefix, LocalArea::Params& p) {
   HITMAP_PARAM(t, prefix, p, hops, "topological neighbours of the current submap merged for planning");
   HITMAP_PARAM(t, prefix, p, clear_known_frontiers, "clear frozen frontier vertices the merge shows known");
+  HITMAP_PARAM(t, prefix, p, window_submaps, "also merge every submap that reaches into the local map's window");
 }
 
 void bindParams(io::ParamTable& t, const std::string& prefix, LoopValidator::Params& p) {

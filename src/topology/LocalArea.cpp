@@ -14,12 +14,30 @@ LocalArea::LocalArea(const Params& params) : params_(params) {
   if (params.hops < 0) throw Error("LocalArea: hops must be >= 0, got " + std::to_string(params.hops));
 }
 
-void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const map::OccupancyGrid* map) {
+void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const map::OccupancyGrid* map,
+                      const ComponentGraph* components) {
   nodes_.clear();
   edges_.clear();
   submaps_.clear();
   cleared_ = 0;
   if (topology.submapCount() > 0) submaps_ = topology.within(topology.currentId(), params_.hops);
+  merged_.assign(topology.submapCount(), 0);
+  for (int id : submaps_) merged_[id] = 1;
+  if (params_.window_submaps && map != nullptr && components != nullptr) {
+    // The window's square in O; a submap joins when one of its components' circles meets it.
+    const double size_m = map->grid.size * map->grid.resolution_m;
+    const Vec2 lo = map->grid.origin_O, hi = lo + Vec2(size_m, size_m);
+    for (std::uint32_t c = 0; c < components->componentCount(); ++c) {
+      const ComponentGraph::Component& comp = components->component(c);
+      if (merged_[comp.submap]) continue;
+      const Vec2 p = topology.anchorInOdometry(comp.submap) * comp.centroid_M;
+      const Vec2 nearest = p.cwiseMax(lo).cwiseMin(hi);
+      if ((nearest - p).norm() <= comp.radius_m) {
+        merged_[comp.submap] = 1;
+        submaps_.push_back(comp.submap);
+      }
+    }
+  }
 
   // Live vertices first, then each merged submap's vertices in one block.
   std::unordered_map<std::uint32_t, std::uint32_t> live_node;
@@ -32,38 +50,36 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
   };
   for (const roadmap::RoadmapEdge& e : live.edges()) addEdge(live_node.at(e.a), live_node.at(e.b), LocalAreaEdgeKind::Live);
 
-  std::unordered_map<int, std::uint32_t> base;  // submap id -> node index of its vertex 0
+  base_.assign(topology.submapCount(), 0);
   for (int id : submaps_) {
     const auto s = topology.submap(id);
     const Pose2 T_O_M = topology.anchorInOdometry(id);
-    base[id] = static_cast<std::uint32_t>(nodes_.size());
+    base_[id] = static_cast<std::uint32_t>(nodes_.size());
     for (std::uint32_t i = 0; i < s->vertexCount(); ++i)
       nodes_.push_back({VertexRef{id, i}, T_O_M * s->positionInAnchor(i), topology.isFrontier(id, i)});
-    for (const auto& [a, b] : s->edges()) addEdge(base[id] + a, base[id] + b, LocalAreaEdgeKind::Submap);
+    for (const auto& [a, b] : s->edges()) addEdge(base_[id] + a, base_[id] + b, LocalAreaEdgeKind::Submap);
   }
-  auto nodeOf = [&](const VertexRef& r, std::uint32_t& out) {
+  auto nodeOfRef = [&](const VertexRef& r, std::uint32_t& out) {
     if (r.isLive()) {
       auto it = live_node.find(r.index);
       if (it == live_node.end()) return false;
       out = it->second;
       return true;
     }
-    auto it = base.find(r.submap);
-    if (it == base.end()) return false;
-    out = it->second + r.index;
+    if (!hasSubmap(r.submap)) return false;
+    out = base_[r.submap] + r.index;
     return true;
   };
   for (int id : submaps_)
     for (std::uint32_t l : topology.linksOf(id)) {
       const SubmapLink& link = topology.links()[l];
       if (link.a != id) continue;  // listed under both ends: take it once
-      auto other = base.find(link.b);
-      if (other == base.end()) continue;
-      for (const auto& [ia, ib] : link.pairs) addEdge(base[id] + ia, other->second + ib, LocalAreaEdgeKind::Cross);
+      if (!hasSubmap(link.b)) continue;
+      for (const auto& [ia, ib] : link.pairs) addEdge(base_[id] + ia, base_[link.b] + ib, LocalAreaEdgeKind::Cross);
     }
   for (const PendingEdge& p : topology.pendingEdges()) {
     std::uint32_t a, b;
-    if (nodeOf(VertexRef{VertexRef::kLive, p.live_uid}, a) && nodeOf(p.frozen, b)) addEdge(a, b, LocalAreaEdgeKind::Pending);
+    if (nodeOfRef(VertexRef{VertexRef::kLive, p.live_uid}, a) && nodeOfRef(p.frozen, b)) addEdge(a, b, LocalAreaEdgeKind::Pending);
   }
   if (params_.stitch_live && map != nullptr && !submaps_.empty() && !live_node.empty()) stitch(topology, *map);
 
@@ -229,6 +245,42 @@ std::vector<std::uint32_t> LocalArea::shortestPath(const std::vector<Start>& sta
   return path;
 }
 
+std::int64_t LocalArea::nodeOf(int submap, std::uint32_t index) const {
+  if (!hasSubmap(submap)) return -1;
+  const std::size_t n = static_cast<std::size_t>(base_[submap]) + index;
+  if (n >= nodes_.size() || nodes_[n].ref.submap != submap) return -1;
+  return static_cast<std::int64_t>(n);
+}
+
+bool LocalArea::hasSubmap(int id) const {
+  return id >= 0 && static_cast<std::size_t>(id) < merged_.size() && merged_[id] != 0;
+}
+
+void LocalArea::costsFrom(const std::vector<Start>& starts, std::vector<double>& cost) const {
+  const std::size_t n = nodes_.size();
+  cost.assign(n, std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, std::uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  for (const Start& s : starts)
+    if (s.node < n && s.cost_m < cost[s.node]) {
+      cost[s.node] = s.cost_m;
+      open.push({s.cost_m, s.node});
+    }
+  while (!open.empty()) {
+    const auto [c, v] = open.top();
+    open.pop();
+    if (c > cost[v]) continue;
+    for (const std::uint32_t* e = incidentBegin(v); e != incidentEnd(v); ++e) {
+      const LocalAreaEdge& edge = edges_[*e];
+      const std::uint32_t w = edge.a == v ? edge.b : edge.a;
+      if (c + edge.length_m < cost[w]) {
+        cost[w] = c + edge.length_m;
+        open.push({cost[w], w});
+      }
+    }
+  }
+}
+
 std::vector<std::uint8_t> LocalArea::reachableFrom(std::uint32_t start) const {
   return reachableFrom(std::vector<Start>{{start, 0.0}});
 }
@@ -255,7 +307,7 @@ std::vector<std::uint8_t> LocalArea::reachableFrom(const std::vector<Start>& sta
 
 std::size_t LocalArea::memoryBytes() const {
   return sizeof(*this) + nodes_.capacity() * sizeof(LocalAreaNode) + edges_.capacity() * sizeof(LocalAreaEdge) +
-         submaps_.capacity() * sizeof(int) + (offsets_.capacity() + incident_.capacity()) * sizeof(std::uint32_t);
+         submaps_.capacity() * sizeof(int) + merged_.capacity() + base_.capacity() * sizeof(std::uint32_t) + (offsets_.capacity() + incident_.capacity()) * sizeof(std::uint32_t);
 }
 
 }  // namespace hitmap::topology

@@ -6,6 +6,7 @@
 
 #include "hitmap/map/OccupancyGrid.h"
 #include "hitmap/roadmap/Roadmap.h"
+#include "hitmap/topology/ComponentGraph.h"
 #include "hitmap/topology/Topology.h"
 
 namespace hitmap::topology {
@@ -31,9 +32,10 @@ struct LocalAreaEdge {
 };
 
 // The planning graph of HiTMap (DESIGN 5.5): the live roadmap, the current submap and its topological
-// neighbours within `hops`, merged into one graph in the odometry frame O. Its size is bounded by hops and
-// the submap size, not by the explored area: build() reads only the submaps it merges (and the edges the
-// topology keeps between them).
+// neighbours within `hops`, and (Params::window_submaps) every other submap that reaches into the local map's
+// window, merged into one graph in the odometry frame O. Its size is bounded by hops, the submap size and how
+// many submaps overlap one window, not by the explored area: build() reads only the submaps it merges (and the
+// edges the topology keeps between them). Beyond it HiTMap plans over the ComponentGraph.
 //
 // Frontiers: live vertices keep the roadmap's flags; a frozen frontier vertex is cleared (for good, in the
 // Topology) when the merge shows it known - it lies in the live window on a cell whose whole lattice bin is
@@ -53,21 +55,30 @@ class LocalArea {
     // are lost when the live end is re-placed (its bin's cells changed); without stitches the local area then
     // falls apart into a frozen and a live graph lying over each other.
     bool stitch_live = true;
+    // Also merge the submaps whose vertices may lie in the local map's window (a component's circle meets it),
+    // however far in the topology: where the robot comes back to a place, what it sees there clears their
+    // frontiers, and their roadmap joins the live one (the whole explored area is never merged).
+    bool window_submaps = true;
   };
 
   explicit LocalArea(const Params& params);
 
-  // map: the current local occupancy (for clearing frontiers); may be nullptr.
-  void build(Topology& topology, const roadmap::Roadmap& live, const map::OccupancyGrid* map);
+  // map: the current local occupancy (for clearing frontiers and the window); may be nullptr. components: the
+  // frozen submaps' extents, for window_submaps; may be nullptr (topological neighbours only).
+  void build(Topology& topology, const roadmap::Roadmap& live, const map::OccupancyGrid* map,
+             const ComponentGraph* components = nullptr);
 
   const std::vector<LocalAreaNode>& nodes() const { return nodes_; }
   const std::vector<LocalAreaEdge>& edges() const { return edges_; }
-  const std::vector<int>& submaps() const { return submaps_; }
+  const std::vector<int>& submaps() const { return submaps_; }  // merged, the current one first
+  bool hasSubmap(int id) const;
   std::size_t frontiersCleared() const { return cleared_; }
   // Edges of node n: edges()[incident(n)[m]] for m in [0, degree).
   const std::uint32_t* incidentBegin(std::uint32_t n) const { return incident_.data() + offsets_[n]; }
   const std::uint32_t* incidentEnd(std::uint32_t n) const { return incident_.data() + offsets_[n + 1]; }
 
+  // The node of vertex `index` of a merged submap (-1 when the submap is not merged).
+  std::int64_t nodeOf(int submap, std::uint32_t index) const;
   // The node nearest to p_O (-1 when empty).
   int nearestNode(const Vec2& p_O) const;
   // A* over the graph (Euclidean heuristic): node indices from start to goal, empty when unreachable.
@@ -83,6 +94,9 @@ class LocalArea {
   // Nodes reachable from start (from any of starts).
   std::vector<std::uint8_t> reachableFrom(std::uint32_t start) const;
   std::vector<std::uint8_t> reachableFrom(const std::vector<Start>& starts) const;
+  // Dijkstra from starts to every node: the cost of the cheapest path (infinity where unreachable).
+  static constexpr std::uint32_t kNoNode = 0xffffffffu;
+  void costsFrom(const std::vector<Start>& starts, std::vector<double>& cost) const;
 
   std::size_t memoryBytes() const;
 
@@ -93,6 +107,8 @@ class LocalArea {
   std::vector<LocalAreaNode> nodes_;
   std::vector<LocalAreaEdge> edges_;
   std::vector<int> submaps_;
+  std::vector<std::uint8_t> merged_;  // per submap id: in submaps_
+  std::vector<std::uint32_t> base_;   // per submap id: node index of its vertex 0 (when merged)
   std::vector<std::uint32_t> offsets_, incident_;
   std::size_t cleared_ = 0;
 };

@@ -149,7 +149,9 @@ void Topology::addCrossEdge(const VertexRef& a_in, const VertexRef& b_in) {
   addSubmapEdge(a.submap, b.submap, std::abs(a.submap - b.submap) == 1 ? SubmapEdgeKind::Sequential : SubmapEdgeKind::Adjacent);
 }
 
-std::shared_ptr<const Submap> Topology::submap(int id) const {
+std::shared_ptr<const Submap> Topology::submap(int id) const { return submapRef(id); }
+
+const std::shared_ptr<Submap>& Topology::submapRef(int id) const {
   if (id < 0 || id >= static_cast<int>(submaps_.size()))
     throw Error("Topology: no submap " + std::to_string(id) + " (" + std::to_string(submaps_.size()) + " submaps)");
   return submaps_[id];
@@ -228,8 +230,8 @@ void Topology::addLoop(const LoopRecord& record, const Pose2& T_from_current, co
 PoseGraph::Summary Topology::correct() { return graph_.optimize(); }
 
 bool Topology::isFrontier(int id, std::uint32_t index) const {
-  const auto s = submap(id);
-  return s->isFrontier(index) && !(index < cleared_[id].size() && cleared_[id][index]);
+  const Submap& s = *submapRef(id);  // called per vertex: no shared_ptr copy
+  return s.isFrontier(index) && !(index < cleared_[id].size() && cleared_[id][index]);
 }
 
 void Topology::clearFrontier(int id, std::uint32_t index) {

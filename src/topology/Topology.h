@@ -139,6 +139,7 @@ class Topology {
   std::size_t submapBytes() const;
 
  private:
+  const std::shared_ptr<Submap>& submapRef(int id) const;  // throws for an unknown id
   void addSubmapEdge(int a, int b, SubmapEdgeKind kind);
   void addCrossEdge(const VertexRef& a, const VertexRef& b);
   void addPending(std::uint32_t live_uid, const VertexRef& frozen);

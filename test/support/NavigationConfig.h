@@ -11,14 +11,13 @@
 namespace hitmap::test {
 
 // The paper's simulation configuration (Table I) for episode tests: 5 m window at 0.1 m, roadmap every 0.3 m,
-// submaps every 5 m, and the whole topology in the local area.
+// submaps every 5 m, the local area of DESIGN 5.5 (one hop, plus the submaps in the window).
 inline navigation::NavigationAgent::Params simAgentConfig() {
   navigation::NavigationAgent::Params p;
   p.map.mapper.elevation.size_m = 5.0;
   p.map.mapper.elevation.resolution_m = 0.1;
   p.map.roadmap.sample_interval_m = 0.3;
   p.map.topology.submap_interval_m = 5.0;
-  p.map.local_area.hops = 1000;  // the whole topology (see HiTMapPlanner)
   // Obstacles are inflated from cell centres: half a cell more keeps the 0.2 m disc off their edges.
   p.map.mapper.inflation.robot_radius_m = 0.2 + 0.05 + 0.02;
   return p;

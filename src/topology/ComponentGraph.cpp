@@ -1,0 +1,151 @@
+#include "hitmap/topology/ComponentGraph.h"
+
+#include <algorithm>
+#include <functional>
+#include <limits>
+#include <numeric>
+#include <queue>
+#include <utility>
+
+namespace hitmap::topology {
+
+void ComponentGraph::update(const Topology& topology) {
+  const int frozen = topology.currentId();  // submaps 0 .. current - 1 are frozen
+  for (int id = static_cast<int>(first_.size()); id < frozen; ++id) addSubmap(topology, id);
+  // Links whose two ends are frozen; pairs are only ever appended, so each is taken in once.
+  const auto& links = topology.links();
+  link_pairs_done_.resize(links.size(), 0);
+  for (std::size_t l = 0; l < links.size(); ++l) {
+    const SubmapLink& link = links[l];
+    if (link.b >= frozen) continue;
+    for (std::size_t p = link_pairs_done_[l]; p < link.pairs.size(); ++p)
+      addEdge(static_cast<std::uint32_t>(componentOf(link.a, link.pairs[p].first)),
+              static_cast<std::uint32_t>(componentOf(link.b, link.pairs[p].second)));
+    link_pairs_done_[l] = link.pairs.size();
+  }
+}
+
+void ComponentGraph::pruneFrontiers(const Topology& topology, const std::vector<int>& submaps) {
+  for (int s : submaps) {
+    if (!hasSubmap(s)) continue;
+    for (std::uint32_t k = 0; k < componentsOf(s); ++k) {
+      Component& c = components_[first_[s] + k];
+      c.frontiers.erase(std::remove_if(c.frontiers.begin(), c.frontiers.end(),
+                                       [&](std::uint32_t i) { return !topology.isFrontier(s, i); }),
+                        c.frontiers.end());
+    }
+  }
+}
+
+void ComponentGraph::addSubmap(const Topology& topology, int id) {
+  const auto s = topology.submap(id);
+  const auto n = static_cast<std::uint32_t>(s->vertexCount());
+  // Union-find over the submap's own edges.
+  std::vector<std::uint32_t> root(n);
+  std::iota(root.begin(), root.end(), 0u);
+  auto find = [&](std::uint32_t v) {
+    while (root[v] != v) v = root[v] = root[root[v]];
+    return v;
+  };
+  for (const auto& [a, b] : s->edges()) root[find(a)] = find(b);
+
+  const auto first = static_cast<std::uint32_t>(components_.size());
+  first_.push_back(first);
+  vertex_offset_.push_back(vertex_component_.size());
+  std::vector<std::uint32_t> local(n, kNone);  // root -> component index in this submap
+  std::uint32_t count = 0;
+  for (std::uint32_t v = 0; v < n; ++v) {
+    const std::uint32_t r = find(v);
+    if (local[r] == kNone) local[r] = count++;
+    vertex_component_.push_back(static_cast<std::uint16_t>(local[r]));  // n <= Submap::kMaxVertices
+  }
+  components_.resize(first + count);
+  adjacency_.resize(first + count);
+  std::vector<Vec2> positions(n);
+  for (std::uint32_t v = 0; v < n; ++v) {
+    positions[v] = s->positionInAnchor(v);
+    Component& c = components_[first + local[find(v)]];
+    c.submap = id;
+    ++c.vertex_count;
+    c.centroid_M += positions[v];
+    if (topology.isFrontier(id, v)) c.frontiers.push_back(v);
+  }
+  for (std::uint32_t k = first; k < first + count; ++k) components_[k].centroid_M /= components_[k].vertex_count;
+  for (std::uint32_t v = 0; v < n; ++v) {
+    Component& c = components_[first + local[find(v)]];
+    c.radius_m = std::max(c.radius_m, (positions[v] - c.centroid_M).norm());
+  }
+}
+
+void ComponentGraph::addEdge(std::uint32_t a, std::uint32_t b) {
+  if (a == b) return;
+  for (auto [from, to] : {std::make_pair(a, b), std::make_pair(b, a)}) {
+    auto& list = adjacency_[from];
+    const auto it = std::lower_bound(list.begin(), list.end(), to);
+    if (it == list.end() || *it != to) list.insert(it, to);
+  }
+}
+
+std::uint32_t ComponentGraph::firstComponent(int submap) const { return hasSubmap(submap) ? first_[submap] : 0; }
+
+std::uint32_t ComponentGraph::componentsOf(int submap) const {
+  if (!hasSubmap(submap)) return 0;
+  const std::size_t next = static_cast<std::size_t>(submap) + 1 < first_.size() ? first_[submap + 1] : components_.size();
+  return static_cast<std::uint32_t>(next - first_[submap]);
+}
+
+std::int64_t ComponentGraph::componentOf(int submap, std::uint32_t index) const {
+  if (!hasSubmap(submap)) return -1;
+  const std::size_t end =
+      static_cast<std::size_t>(submap) + 1 < vertex_offset_.size() ? vertex_offset_[submap + 1] : vertex_component_.size();
+  const std::size_t at = vertex_offset_[submap] + index;
+  if (at >= end) return -1;
+  return static_cast<std::int64_t>(first_[submap]) + vertex_component_[at];
+}
+
+void ComponentGraph::centroidsInOdometry(const Topology& topology, std::vector<Vec2>& out) const {
+  out.resize(components_.size());
+  for (std::size_t s = 0; s < first_.size(); ++s) {
+    const Pose2 T_O_M = topology.anchorInOdometry(static_cast<int>(s));
+    const std::uint32_t end = s + 1 < first_.size() ? first_[s + 1] : static_cast<std::uint32_t>(components_.size());
+    for (std::uint32_t c = first_[s]; c < end; ++c) out[c] = T_O_M * components_[c].centroid_M;
+  }
+}
+
+void ComponentGraph::search(const std::vector<Start>& starts, const std::vector<Vec2>& positions_O,
+                            std::vector<double>& cost, std::vector<std::uint32_t>& parent) const {
+  cost.assign(components_.size(), std::numeric_limits<double>::infinity());
+  parent.assign(components_.size(), kNone);
+  using Item = std::pair<double, std::uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  for (const Start& s : starts)
+    if (s.component < components_.size() && s.cost_m < cost[s.component]) {
+      cost[s.component] = s.cost_m;
+      open.push({s.cost_m, s.component});
+    }
+  while (!open.empty()) {
+    const auto [c, v] = open.top();
+    open.pop();
+    if (c > cost[v]) continue;
+    for (std::uint32_t w : adjacency_[v]) {
+      const double next = c + (positions_O[v] - positions_O[w]).norm();
+      if (next < cost[w]) {
+        cost[w] = next;
+        parent[w] = v;
+        open.push({next, w});
+      }
+    }
+  }
+}
+
+std::size_t ComponentGraph::memoryBytes() const {
+  std::size_t bytes = sizeof(*this) + components_.capacity() * sizeof(Component) +
+                      adjacency_.capacity() * sizeof(adjacency_[0]) + first_.capacity() * sizeof(std::uint32_t) +
+                      vertex_component_.capacity() * sizeof(std::uint16_t) +
+                      vertex_offset_.capacity() * sizeof(std::size_t) + link_pairs_done_.capacity() * sizeof(std::size_t);
+  for (const Component& c : components_) bytes += c.frontiers.capacity() * sizeof(std::uint32_t);
+  for (const auto& a : adjacency_) bytes += a.capacity() * sizeof(std::uint32_t);
+  return bytes;
+}
+
+}  // namespace hitmap::topology

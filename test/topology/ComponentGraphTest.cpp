@@ -1,0 +1,132 @@
+#include "hitmap/topology/ComponentGraph.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <vector>
+
+#include "hitmap/topology/LocalArea.h"
+#include "hitmap/topology/Topology.h"
+#include "support/OccupancyMaps.h"
+
+using hitmap::Pose2;
+using hitmap::Vec2;
+using hitmap::Vec2i;
+using hitmap::map::CellClass;
+using hitmap::roadmap::Roadmap;
+using hitmap::topology::ComponentGraph;
+using hitmap::topology::LocalArea;
+using hitmap::topology::Topology;
+
+namespace {
+
+constexpr int kK = 3;  // cells per lattice interval (0.3 m at 0.1 m)
+constexpr double kRes = 0.1;
+constexpr int kWindow = 50;  // cells: a 5 m window
+
+struct Drive {
+  hitmap::map::OccupancyGrid map;
+  Roadmap roadmap{Roadmap::Params{0.3}};
+  Topology topology{Topology::Params{}};  // a submap every 5 m
+  ComponentGraph components;
+  int frame = 1;
+
+  // One frame with the window centred on global cell (cx, cy); classOf(gx, gy) gives the truth.
+  template <typename F>
+  void step(int cx, int cy, F classOf) {
+    map = hitmap::test::makeMap(kWindow, kRes, Vec2i(cx - kWindow / 2, cy - kWindow / 2), classOf);
+    topology.advance(Pose2((cx + 0.5) * kRes, (cy + 0.5) * kRes, 0.0), frame, kK, kRes);
+    topology.freeze(roadmap.update(map, nullptr, frame, topology.currentId()));
+    components.update(topology);
+    ++frame;
+  }
+};
+
+// Two corridors along x, 1.5 m wide, split by a wall along y = 0 (cells -2 .. 1): no roadmap edge crosses it.
+CellClass twoCorridors(int, int gy) {
+  if (gy >= -2 && gy <= 1) return CellClass::NonTraversable;
+  return std::abs(gy) <= 20 ? CellClass::Traversable : CellClass::NonTraversable;
+}
+
+}  // namespace
+
+TEST(ComponentGraph, SplitsEachFrozenSubmapIntoItsConnectedPartsAndJoinsThemOnlyWhereTheRoadmapDoes) {
+  Drive d;
+  for (int step = 0; step <= 60; ++step) d.step(3 * step, 0, twoCorridors);  // 18 m east
+  const int frozen = d.topology.currentId();
+  ASSERT_GE(frozen, 3);
+  // Every frozen submap: a north and a south part, nothing else (the window sees both corridors).
+  ASSERT_EQ(d.components.componentCount(), static_cast<std::size_t>(2 * frozen));
+  std::size_t vertices = 0;
+  for (int s = 0; s < frozen; ++s) {
+    ASSERT_EQ(d.components.componentsOf(s), 2u) << "submap " << s;
+    const auto submap = d.topology.submap(s);
+    for (std::uint32_t i = 0; i < submap->vertexCount(); ++i) {
+      const auto c = d.components.componentOf(s, i);
+      ASSERT_GE(c, 0);
+      const bool north = submap->positionAtFreezing(i).y() > 0.0;
+      const bool centroid_north = d.components.component(static_cast<std::uint32_t>(c)).centroid_M.y() > 0.0;
+      EXPECT_EQ(north, centroid_north) << "submap " << s << " vertex " << i;
+      ++vertices;
+    }
+  }
+  std::uint32_t counted = 0;
+  for (std::uint32_t c = 0; c < d.components.componentCount(); ++c) counted += d.components.component(c).vertex_count;
+  EXPECT_EQ(counted, vertices);
+  EXPECT_EQ(d.components.componentOf(frozen, 0), -1);  // the current submap is not in the graph
+
+  // From submap 0's north part the search reaches every north part, in order along x, and no south part.
+  std::vector<Vec2> centroids;
+  d.components.centroidsInOdometry(d.topology, centroids);
+  const std::uint32_t north0 = centroids[0].y() > 0.0 ? 0 : 1;
+  std::vector<double> cost;
+  std::vector<std::uint32_t> parent;
+  d.components.search({{north0, 0.0}}, centroids, cost, parent);
+  for (std::uint32_t c = 0; c < d.components.componentCount(); ++c) {
+    EXPECT_EQ(std::isfinite(cost[c]), centroids[c].y() > 0.0) << "component " << c;
+    if (!std::isfinite(cost[c]) || c == north0) continue;
+    // Along a straight corridor the route's cost is the centroids' spread in x (they lie on one line).
+    EXPECT_NEAR(cost[c], std::abs(centroids[c].x() - centroids[north0].x()), 0.3) << "component " << c;
+    EXPECT_LT(centroids[parent[c]].x(), centroids[c].x());
+  }
+}
+
+TEST(LocalArea, MergesAFarSubmapThatReachesIntoTheWindowWhenTheRobotComesBack) {
+  Drive d;
+  const auto open = [](int gx, int gy) { return std::abs(gy) <= 20 && gx >= -30 ? CellClass::Traversable : CellClass::NonTraversable; };
+  for (int step = 0; step <= 50; ++step) d.step(3 * step, 0, open);  // 15 m east
+  for (int step = 50; step >= 0; --step) d.step(3 * step, 0, open);  // and back
+  ASSERT_GE(d.topology.currentId(), 5);
+  // Submap 0 is many hops away in the topology (a chain) but under the window again.
+  EXPECT_EQ(d.topology.within(d.topology.currentId(), 1).size(), 2u);
+  LocalArea hops_only(LocalArea::Params{1, true, true, false});
+  hops_only.build(d.topology, d.roadmap, &d.map, &d.components);
+  EXPECT_FALSE(hops_only.hasSubmap(0));
+  LocalArea with_window(LocalArea::Params{1, true, true, true});
+  with_window.build(d.topology, d.roadmap, &d.map, &d.components);
+  EXPECT_TRUE(with_window.hasSubmap(0));
+  // ... and beyond the topological neighbours only submaps with parts reaching into the window: not the far end.
+  std::set<int> merged(with_window.submaps().begin(), with_window.submaps().end());
+  const auto neighbours = d.topology.within(d.topology.currentId(), 1);
+  for (int s : merged) {
+    if (std::find(neighbours.begin(), neighbours.end(), s) != neighbours.end()) continue;
+    bool some_vertex_near = false;
+    const auto submap = d.topology.submap(s);
+    for (std::uint32_t i = 0; i < submap->vertexCount(); ++i)
+      some_vertex_near = some_vertex_near || d.topology.positionInOdometry(s, i).x() < 2.5 + 3.0;
+    EXPECT_TRUE(some_vertex_near) << "submap " << s;
+  }
+  EXPECT_LT(merged.size(), d.topology.submapCount());
+  // Every vertex of a merged submap is a node, found by nodeOf.
+  for (int s : merged) {
+    const auto submap = d.topology.submap(s);
+    for (std::uint32_t i = 0; i < submap->vertexCount(); ++i) {
+      const auto n = with_window.nodeOf(s, i);
+      ASSERT_GE(n, 0);
+      EXPECT_LT((with_window.nodes()[static_cast<std::size_t>(n)].position_O - d.topology.positionInOdometry(s, i)).norm(), 1e-9);
+    }
+  }
+  EXPECT_EQ(with_window.nodeOf(static_cast<int>(d.topology.submapCount()) + 3, 0), -1);
+}
