@@ -71,9 +71,15 @@ void ComponentGraph::addSubmap(const Topology& topology, int id) {
     if (topology.isFrontier(id, v)) c.frontiers.push_back(v);
   }
   for (std::uint32_t k = first; k < first + count; ++k) components_[k].centroid_M /= components_[k].vertex_count;
+  for (std::uint32_t k = first; k < first + count; ++k) {
+    components_[k].lo_M = Vec2::Constant(std::numeric_limits<double>::infinity());
+    components_[k].hi_M = -components_[k].lo_M;
+  }
   for (std::uint32_t v = 0; v < n; ++v) {
     Component& c = components_[first + local[find(v)]];
     c.radius_m = std::max(c.radius_m, (positions[v] - c.centroid_M).norm());
+    c.lo_M = c.lo_M.cwiseMin(positions[v]);
+    c.hi_M = c.hi_M.cwiseMax(positions[v]);
   }
 }
 

@@ -16,8 +16,8 @@ namespace hitmap::topology {
 // component, not a submap, is the unit, because one submap may hold vertices the robot never connected (seen
 // across a gap): a route through the submap alone would promise what the roadmap cannot drive.
 //
-// Each component keeps its centroid and radius in its submap's anchor frame (so a correction moves it with its
-// anchor) and the indices of its frontier vertices (Topology::isFrontier filters those cleared since).
+// Each component keeps its centroid, radius and bounding box in its submap's anchor frame (so a correction moves
+// it with its anchor) and the indices of its frontier vertices (Topology::isFrontier filters those cleared since).
 //
 // Life cycle: owned by the HiTMap facade; update() after Topology::freeze() every frame takes in the submaps
 // frozen since the last call (every id below the current one) and the links whose two ends are frozen;
@@ -30,6 +30,7 @@ class ComponentGraph {
     std::uint32_t vertex_count = 0;
     Vec2 centroid_M = Vec2::Zero();  // in the submap's anchor frame
     double radius_m = 0.0;           // the farthest vertex from the centroid
+    Vec2 lo_M = Vec2::Zero(), hi_M = Vec2::Zero();  // the vertices' bounding box in the anchor frame
     std::vector<std::uint32_t> frontiers;  // vertex indices flagged frontier when frozen (pruned once cleared)
   };
 

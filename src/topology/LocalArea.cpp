@@ -24,15 +24,20 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
   merged_.assign(topology.submapCount(), 0);
   for (int id : submaps_) merged_[id] = 1;
   if (params_.window_submaps && map != nullptr && components != nullptr) {
-    // The window's square in O; a submap joins when one of its components' circles meets it.
+    // The window's square in O; a submap joins when the box of one of its components, turned into O, meets it.
     const double size_m = map->grid.size * map->grid.resolution_m;
     const Vec2 lo = map->grid.origin_O, hi = lo + Vec2(size_m, size_m);
     for (std::uint32_t c = 0; c < components->componentCount(); ++c) {
       const ComponentGraph::Component& comp = components->component(c);
       if (merged_[comp.submap]) continue;
-      const Vec2 p = topology.anchorInOdometry(comp.submap) * comp.centroid_M;
-      const Vec2 nearest = p.cwiseMax(lo).cwiseMin(hi);
-      if ((nearest - p).norm() <= comp.radius_m) {
+      const Pose2 T_O_M = topology.anchorInOdometry(comp.submap);
+      Vec2 box_lo = Vec2::Constant(std::numeric_limits<double>::infinity()), box_hi = -box_lo;
+      for (const Vec2& corner : {comp.lo_M, comp.hi_M, Vec2(comp.lo_M.x(), comp.hi_M.y()), Vec2(comp.hi_M.x(), comp.lo_M.y())}) {
+        const Vec2 p = T_O_M * corner;
+        box_lo = box_lo.cwiseMin(p);
+        box_hi = box_hi.cwiseMax(p);
+      }
+      if ((box_lo.array() <= hi.array()).all() && (box_hi.array() >= lo.array()).all()) {
         merged_[comp.submap] = 1;
         submaps_.push_back(comp.submap);
       }

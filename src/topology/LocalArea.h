@@ -55,7 +55,7 @@ class LocalArea {
     // are lost when the live end is re-placed (its bin's cells changed); without stitches the local area then
     // falls apart into a frozen and a live graph lying over each other.
     bool stitch_live = true;
-    // Also merge the submaps whose vertices may lie in the local map's window (a component's circle meets it),
+    // Also merge the submaps whose vertices may lie in the local map's window (a component's box meets it),
     // however far in the topology: where the robot comes back to a place, what it sees there clears their
     // frontiers, and their roadmap joins the live one (the whole explored area is never merged).
     bool window_submaps = true;
