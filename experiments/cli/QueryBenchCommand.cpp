@@ -266,6 +266,7 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
   agent.map.roadmap.sample_interval_m = 0.3;
   agent.map.topology.submap_interval_m = 5.0;
   agent.map.local_area.hops = 1000;  // the whole topology: the roadmap the queries run on
+  agent.map.local_area.max_submaps = 0;
   agent.map.mapper.inflation.robot_radius_m = 0.2 + 0.05 + 0.02;
   planners::HiTMapPlanner::Params planner_params;
   sim::EpisodeParams episode;

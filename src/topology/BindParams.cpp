@@ -25,7 +25,8 @@ void bindParams(io::ParamTable& t, const std::string& prefix, PoseGraph::Params&
 void bindParams(io::ParamTable& t, const std::string& prefix, LocalArea::Params& p) {
   HITMAP_PARAM(t, prefix, p, hops, "topological neighbours of the current submap merged for planning");
   HITMAP_PARAM(t, prefix, p, clear_known_frontiers, "clear frozen frontier vertices the merge shows known");
-  HITMAP_PARAM(t, prefix, p, window_submaps, "also merge every submap that reaches into the local map's window");
+  HITMAP_PARAM(t, prefix, p, window_submaps, "also merge the submaps that reach into the local map's window");
+  HITMAP_PARAM(t, prefix, p, max_submaps, "at most this many submaps merged, the newest first after the current (0: no limit)");
 }
 
 void bindParams(io::ParamTable& t, const std::string& prefix, LoopValidator::Params& p) {

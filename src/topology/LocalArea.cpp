@@ -12,6 +12,7 @@ namespace hitmap::topology {
 
 LocalArea::LocalArea(const Params& params) : params_(params) {
   if (params.hops < 0) throw Error("LocalArea: hops must be >= 0, got " + std::to_string(params.hops));
+  if (params.max_submaps < 0) throw Error("LocalArea: max_submaps must be >= 0, got " + std::to_string(params.max_submaps));
 }
 
 void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const map::OccupancyGrid* map,
@@ -20,14 +21,39 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
   edges_.clear();
   submaps_.clear();
   cleared_ = 0;
-  if (topology.submapCount() > 0) submaps_ = topology.within(topology.currentId(), params_.hops);
+  const std::size_t cap = params_.max_submaps > 0 ? static_cast<std::size_t>(params_.max_submaps) : topology.submapCount();
   merged_.assign(topology.submapCount(), 0);
-  for (int id : submaps_) merged_[id] = 1;
-  if (params_.window_submaps && map != nullptr && components != nullptr) {
+  if (topology.submapCount() > 0) {
+    // The current submap, then its neighbours hop by hop, newest first within a hop, up to the cap.
+    const int current = topology.currentId();
+    submaps_.push_back(current);
+    merged_[current] = 1;
+    std::vector<int> ring{current};
+    for (int h = 0; h < params_.hops && !ring.empty() && submaps_.size() < cap; ++h) {
+      std::vector<int> next;
+      for (int s : ring)
+        for (int n : topology.neighbours(s))
+          if (!merged_[n]) {
+            merged_[n] = 1;
+            next.push_back(n);
+          }
+      std::sort(next.rbegin(), next.rend());
+      for (int n : next) {
+        if (submaps_.size() < cap) {
+          submaps_.push_back(n);
+        } else {
+          merged_[n] = 0;
+        }
+      }
+      ring.swap(next);
+    }
+  }
+  if (params_.window_submaps && map != nullptr && components != nullptr && submaps_.size() < cap) {
     // The window's square in O; a submap joins when the box of one of its components, turned into O, meets it.
     const double size_m = map->grid.size * map->grid.resolution_m;
     const Vec2 lo = map->grid.origin_O, hi = lo + Vec2(size_m, size_m);
-    for (std::uint32_t c = 0; c < components->componentCount(); ++c) {
+    // Newest first (components are numbered submap after submap).
+    for (std::uint32_t c = static_cast<std::uint32_t>(components->componentCount()); c-- > 0 && submaps_.size() < cap;) {
       const ComponentGraph::Component& comp = components->component(c);
       if (merged_[comp.submap]) continue;
       const Pose2 T_O_M = topology.anchorInOdometry(comp.submap);

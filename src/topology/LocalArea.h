@@ -32,9 +32,9 @@ struct LocalAreaEdge {
 };
 
 // The planning graph of HiTMap (DESIGN 5.5): the live roadmap, the current submap and its topological
-// neighbours within `hops`, and (Params::window_submaps) every other submap that reaches into the local map's
-// window, merged into one graph in the odometry frame O. Its size is bounded by hops, the submap size and how
-// many submaps overlap one window, not by the explored area: build() reads only the submaps it merges (and the
+// neighbours within `hops`, and (Params::window_submaps) the other submaps that reach into the local map's
+// window, merged into one graph in the odometry frame O. Its size is bounded by Params::max_submaps and the
+// submap size, not by the explored area or the laps driven: build() reads only the submaps it merges (and the
 // edges the topology keeps between them). Beyond it HiTMap plans over the ComponentGraph.
 //
 // Frontiers: live vertices keep the roadmap's flags; a frozen frontier vertex is cleared (for good, in the
@@ -59,6 +59,12 @@ class LocalArea {
     // however far in the topology: where the robot comes back to a place, what it sees there clears their
     // frontiers, and their roadmap joins the live one (the whole explored area is never merged).
     bool window_submaps = true;
+    // At most this many submaps in all (0: no limit): the current one, its neighbours by hop count, newest first,
+    // then the window's, newest first. A place driven past on every lap of a patrol lies in a submap of every lap,
+    // and each lap's loop closure makes it a neighbour: without a cap the local area grows with the laps. The
+    // newest hold what the robot last saw there; the older ones were merged, and their frontiers cleared, on the
+    // laps before, and the component graph still routes through them.
+    int max_submaps = 12;
   };
 
   explicit LocalArea(const Params& params);

@@ -114,6 +114,7 @@ std::vector<Pose2> routePoses(const hitmap::world::World& world, const std::vect
 std::size_t expectNoEdgeCrossesAnObstacle(Drive& d) {
   hitmap::topology::LocalArea::Params all;
   all.hops = 1 << 20;
+  all.max_submaps = 0;
   all.clear_known_frontiers = false;
   hitmap::topology::LocalArea area(all);
   auto& topology = const_cast<hitmap::topology::Topology&>(d.map->topology());

@@ -19,9 +19,13 @@ struct Drive {
   std::unique_ptr<hitmap::navigation::NavigationAgent> agent;
 };
 
-Drive drive(const hitmap::world::World& world, int hops) {
+// whole: every submap in the local area (no hop limit, no cap); else the default local area.
+Drive drive(const hitmap::world::World& world, bool whole) {
   auto config = hitmap::test::simAgentConfig();
-  config.map.local_area.hops = hops;
+  if (whole) {
+    config.map.local_area.hops = 1 << 20;
+    config.map.local_area.max_submaps = 0;
+  }
   Drive run;
   run.agent = std::make_unique<hitmap::navigation::NavigationAgent>(config, hitmap::planners::makePlanner("hitmap"));
   const auto& q = world.queries().front();
@@ -40,8 +44,8 @@ TEST_P(TwoLevelPlanning, DrivesTheSameEpisodeAsTheWholeTopologyWithAFractionOfTh
   const std::string world_name = GetParam();
   SCOPED_TRACE(world_name + ", seed 1");
   const auto world = hitmap::world::loadWorld(world_name);
-  const Drive local = drive(world, hitmap::topology::LocalArea::Params{}.hops);
-  const Drive whole = drive(world, 1 << 20);
+  const Drive local = drive(world, false);
+  const Drive whole = drive(world, true);
   ASSERT_EQ(local.result.termination, hitmap::sim::Termination::Goal);
   ASSERT_EQ(whole.result.termination, hitmap::sim::Termination::Goal);
   ASSERT_EQ(local.result.frames, whole.result.frames);

@@ -7,6 +7,7 @@
 #include <set>
 #include <vector>
 
+#include "hitmap/common/Error.h"
 #include "hitmap/topology/LocalArea.h"
 #include "hitmap/topology/Topology.h"
 #include "support/OccupancyMaps.h"
@@ -129,4 +130,19 @@ TEST(LocalArea, MergesAFarSubmapThatReachesIntoTheWindowWhenTheRobotComesBack) {
     }
   }
   EXPECT_EQ(with_window.nodeOf(static_cast<int>(d.topology.submapCount()) + 3, 0), -1);
+
+  // A cap keeps the current submap, then the newest of the rest: its neighbour first, then the window's.
+  ASSERT_GE(merged.size(), 4u);
+  LocalArea capped(LocalArea::Params{1, true, true, true, 3});
+  capped.build(d.topology, d.roadmap, &d.map, &d.components);
+  ASSERT_EQ(capped.submaps().size(), 3u);
+  EXPECT_EQ(capped.submaps()[0], d.topology.currentId());
+  EXPECT_EQ(capped.submaps()[1], d.topology.currentId() - 1);
+  std::vector<int> window_newest;
+  for (int s : with_window.submaps())
+    if (s < d.topology.currentId() - 1) window_newest.push_back(s);
+  ASSERT_FALSE(window_newest.empty());
+  EXPECT_EQ(capped.submaps()[2], *std::max_element(window_newest.begin(), window_newest.end()));
+  EXPECT_FALSE(capped.hasSubmap(0));
+  EXPECT_THROW(LocalArea(LocalArea::Params{1, true, true, true, -1}), hitmap::Error);
 }

@@ -196,7 +196,7 @@ TEST(LocalArea, MergesTheLiveRoadmapTheCurrentSubmapAndItsNeighboursAndFindsPath
     s.topology.freeze(s.roadmap.update(s.map, nullptr, 2 + step, s.topology.currentId()));
   }
   ASSERT_GE(s.topology.submapCount(), 3u);
-  LocalArea all(LocalArea::Params{100, false});
+  LocalArea all(LocalArea::Params{100, false, true, true, 0});
   all.build(s.topology, s.roadmap, &s.map);
   LocalArea near(LocalArea::Params{1, false});
   near.build(s.topology, s.roadmap, &s.map);
