@@ -95,11 +95,9 @@ class Reader {
   std::string file_;
 };
 
-// A file or folder name from free text: [A-Za-z0-9._=+-], the rest as '_'.
+// A name from free text (fileSafe), without leading '.' or '_' (no hidden folders), "world" when nothing is left.
 std::string safeName(const std::string& text) {
-  std::string s;
-  for (char c : text) s += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '=' ||
-                            c == '+' || c == '-') ? c : '_';
+  std::string s = fileSafe(text);
   while (!s.empty() && (s.front() == '.' || s.front() == '_')) s.erase(s.begin());
   return s.empty() ? "world" : s;
 }
@@ -272,6 +270,14 @@ Experiment loadExperiment(const std::string& path) {
     }
   }
   return e;
+}
+
+std::string fileSafe(const std::string& text) {
+  std::string s = text;
+  for (char& c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '=' || c == '-' || c == '+'))
+      c = '_';
+  return s;
 }
 
 }  // namespace hitmap::bench

@@ -80,4 +80,8 @@ Experiment loadExperiment(const std::string& path);
 // A planner's parameter group ("hitmap", "ompl_rrt"): the first segment of the keys that belong to it only.
 std::string plannerGroup(const PlannerEntry& p);
 
+// Text as a file or folder name: every character outside [A-Za-z0-9._=+-] becomes '_' (labels, world ids and
+// parameter assignments in run folders all go through it).
+std::string fileSafe(const std::string& text);
+
 }  // namespace hitmap::bench

@@ -45,10 +45,7 @@ std::string folderName(const Assignments& a) {
     if (!s.empty()) s += '_';
     s += k + "=" + v;
   }
-  for (char& c : s)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '=' || c == '-' || c == '+'))
-      c = '_';
-  return s;
+  return fileSafe(s);
 }
 
 std::string readableText(const Assignments& a) {

@@ -13,13 +13,8 @@
 namespace hitmap::bench {
 namespace {
 
-// The files of this program's tests (one directory, removed at exit).
-std::string writeFile(const std::string& name, const std::string& text) {
-  static const test::ScratchDir dir;
-  return dir.write(name, text);
-}
-
 using test::errorOf;
+const auto writeFile = test::writeProgramFile;
 
 TEST(ExperimentRegressionTest, SeedCountBeyondTheLimitIsRefused) {
   const std::string path = writeFile("many_seeds.yaml",

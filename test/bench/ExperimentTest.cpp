@@ -16,13 +16,8 @@
 namespace hitmap::bench {
 namespace {
 
-// The files of this program's tests (one directory, removed at exit).
-std::string writeFile(const std::string& name, const std::string& text) {
-  static const test::ScratchDir dir;
-  return dir.write(name, text);
-}
-
 using test::errorOf;
+const auto writeFile = test::writeProgramFile;
 
 const char* kAblation = R"(name: ablation
 max_frames: 50

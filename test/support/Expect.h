@@ -60,4 +60,11 @@ class ScratchDir {
   std::filesystem::path path_;
 };
 
+// Writes a file into one directory shared by the test program (made at the first call, removed at exit) and
+// returns its path: for tests whose files outlive one test.
+inline std::string writeProgramFile(const std::string& name, const std::string& content) {
+  static const ScratchDir dir;
+  return dir.write(name, content);
+}
+
 }  // namespace hitmap::test
