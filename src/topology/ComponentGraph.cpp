@@ -1,10 +1,8 @@
 #include "hitmap/topology/ComponentGraph.h"
 
 #include <algorithm>
-#include <functional>
 #include <limits>
 #include <numeric>
-#include <queue>
 #include <utility>
 
 namespace hitmap::topology {
@@ -120,28 +118,14 @@ void ComponentGraph::centroidsInOdometry(const Topology& topology, std::vector<V
 
 void ComponentGraph::search(const std::vector<Start>& starts, const std::vector<Vec2>& positions_O,
                             std::vector<double>& cost, std::vector<std::uint32_t>& parent) const {
-  cost.assign(components_.size(), std::numeric_limits<double>::infinity());
-  parent.assign(components_.size(), kNone);
-  using Item = std::pair<double, std::uint32_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
-  for (const Start& s : starts)
-    if (s.component < components_.size() && s.cost_m < cost[s.component]) {
-      cost[s.component] = s.cost_m;
-      open.push({s.cost_m, s.component});
-    }
-  while (!open.empty()) {
-    const auto [c, v] = open.top();
-    open.pop();
-    if (c > cost[v]) continue;
-    for (std::uint32_t w : adjacency_[v]) {
-      const double next = c + (positions_O[v] - positions_O[w]).norm();
-      if (next < cost[w]) {
-        cost[w] = next;
-        parent[w] = v;
-        open.push({next, w});
-      }
-    }
-  }
+  std::vector<std::pair<std::uint32_t, double>> from;
+  for (const Start& s : starts) from.emplace_back(s.component, s.cost_m);
+  dijkstra(
+      components_.size(), from,
+      [&](std::uint32_t v, const auto& relax) {
+        for (std::uint32_t w : adjacency_[v]) relax(w, (positions_O[v] - positions_O[w]).norm());
+      },
+      cost, &parent);
 }
 
 std::size_t ComponentGraph::memoryBytes() const {

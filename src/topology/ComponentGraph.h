@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "hitmap/common/Dijkstra.h"
 #include "hitmap/common/Pose2.h"
 #include "hitmap/topology/Topology.h"
 
@@ -55,7 +56,7 @@ class ComponentGraph {
   // Multi-source Dijkstra over the components from starts (component, cost already paid), edge costs the
   // distances between centroids (positions_O from centroidsInOdometry). cost: infinity where unreachable;
   // parent: the previous component on the cheapest route (kNone at a start).
-  static constexpr std::uint32_t kNone = 0xffffffffu;
+  static constexpr std::uint32_t kNone = kNoParent;
   struct Start {
     std::uint32_t component = 0;
     double cost_m = 0.0;

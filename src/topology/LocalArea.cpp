@@ -6,6 +6,7 @@
 #include <queue>
 #include <unordered_map>
 
+#include "hitmap/common/Dijkstra.h"
 #include "hitmap/common/Error.h"
 
 namespace hitmap::topology {
@@ -288,28 +289,17 @@ bool LocalArea::hasSubmap(int id) const {
 }
 
 void LocalArea::costsFrom(const std::vector<Start>& starts, std::vector<double>& cost) const {
-  const std::size_t n = nodes_.size();
-  cost.assign(n, std::numeric_limits<double>::infinity());
-  using Item = std::pair<double, std::uint32_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
-  for (const Start& s : starts)
-    if (s.node < n && s.cost_m < cost[s.node]) {
-      cost[s.node] = s.cost_m;
-      open.push({s.cost_m, s.node});
-    }
-  while (!open.empty()) {
-    const auto [c, v] = open.top();
-    open.pop();
-    if (c > cost[v]) continue;
-    for (const std::uint32_t* e = incidentBegin(v); e != incidentEnd(v); ++e) {
-      const LocalAreaEdge& edge = edges_[*e];
-      const std::uint32_t w = edge.a == v ? edge.b : edge.a;
-      if (c + edge.length_m < cost[w]) {
-        cost[w] = c + edge.length_m;
-        open.push({cost[w], w});
-      }
-    }
-  }
+  std::vector<std::pair<std::uint32_t, double>> from;
+  for (const Start& s : starts) from.emplace_back(s.node, s.cost_m);
+  dijkstra(
+      nodes_.size(), from,
+      [&](std::uint32_t v, const auto& relax) {
+        for (const std::uint32_t* e = incidentBegin(v); e != incidentEnd(v); ++e) {
+          const LocalAreaEdge& edge = edges_[*e];
+          relax(edge.a == v ? edge.b : edge.a, edge.length_m);
+        }
+      },
+      cost);
 }
 
 std::vector<std::uint8_t> LocalArea::reachableFrom(std::uint32_t start) const {
