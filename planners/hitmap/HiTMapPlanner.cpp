@@ -96,6 +96,7 @@ Plan HiTMapPlanner::step(const PlannerInput& in) {
   if (last_frontier_ && stopped_at_cut && (in.last_control.cut_at_O - robot).norm() <= kStallRadiusM &&
       looked_ < params_.look_frames) {
     ++looked_;
+    plan.mode = "look";  // no waypoints: the agent turns on the spot
     return plan;
   }
   const bool arrived = last_frontier_ && (*last_frontier_ - robot).norm() <= params_.arrive_radius_m;
