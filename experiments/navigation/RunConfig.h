@@ -19,7 +19,8 @@ struct RunConfig {
 //   sim:  depth camera (5 m), 5 m window at 0.1 m, roadmap every 0.3 m, submaps every 5 m (the same as
 //         test/support/NavigationConfig.h simAgentConfig());
 //   real: 32-beam lidar (15 m), 15 m window at 0.2 m, roadmap every 0.8 m, submaps every 10 m, place recognition on.
-// Both: the whole topology in the local area, obstacles inflated by the robot's radius plus half a cell and 2 cm
+// Both: the local area of DESIGN 5.5 (one hop, the submaps in the window, at most 12), obstacles inflated by the
+// robot's radius plus half a cell and 2 cm
 // (inflation grows from cell centres), the robot limits 0.26 m/s and 1.8 rad/s, 1500 frames at most.
 // Throws hitmap::Error for another name.
 RunConfig runProfile(const std::string& name);
