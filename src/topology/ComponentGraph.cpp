@@ -51,10 +51,12 @@ void ComponentGraph::addSubmap(const Topology& topology, int id) {
   first_.push_back(first);
   vertex_offset_.push_back(vertex_component_.size());
   std::vector<std::uint32_t> local(n, kNone);  // root -> component index in this submap
+  std::vector<std::uint32_t> component(n);     // vertex -> its component
   std::uint32_t count = 0;
   for (std::uint32_t v = 0; v < n; ++v) {
     const std::uint32_t r = find(v);
     if (local[r] == kNone) local[r] = count++;
+    component[v] = first + local[r];
     vertex_component_.push_back(static_cast<std::uint16_t>(local[r]));  // n <= Submap::kMaxVertices
   }
   components_.resize(first + count);
@@ -62,7 +64,7 @@ void ComponentGraph::addSubmap(const Topology& topology, int id) {
   std::vector<Vec2> positions(n);
   for (std::uint32_t v = 0; v < n; ++v) {
     positions[v] = s->positionInAnchor(v);
-    Component& c = components_[first + local[find(v)]];
+    Component& c = components_[component[v]];
     c.submap = id;
     ++c.vertex_count;
     c.centroid_M += positions[v];
@@ -74,7 +76,7 @@ void ComponentGraph::addSubmap(const Topology& topology, int id) {
     components_[k].hi_M = -components_[k].lo_M;
   }
   for (std::uint32_t v = 0; v < n; ++v) {
-    Component& c = components_[first + local[find(v)]];
+    Component& c = components_[component[v]];
     c.radius_m = std::max(c.radius_m, (positions[v] - c.centroid_M).norm());
     c.lo_M = c.lo_M.cwiseMin(positions[v]);
     c.hi_M = c.hi_M.cwiseMax(positions[v]);
@@ -89,8 +91,6 @@ void ComponentGraph::addEdge(std::uint32_t a, std::uint32_t b) {
     if (it == list.end() || *it != to) list.insert(it, to);
   }
 }
-
-std::uint32_t ComponentGraph::firstComponent(int submap) const { return hasSubmap(submap) ? first_[submap] : 0; }
 
 std::uint32_t ComponentGraph::componentsOf(int submap) const {
   if (!hasSubmap(submap)) return 0;

@@ -43,8 +43,7 @@ class ComponentGraph {
   std::size_t componentCount() const { return components_.size(); }
   const Component& component(std::uint32_t c) const { return components_[c]; }
   const std::vector<std::uint32_t>& neighbours(std::uint32_t c) const { return adjacency_[c]; }
-  // Components of a frozen submap (empty when it is not in the graph yet).
-  std::uint32_t firstComponent(int submap) const;
+  // How many components a frozen submap has (0 when it is not in the graph yet).
   std::uint32_t componentsOf(int submap) const;
   // Component of vertex `index` of `submap`, or -1 when the submap is not in the graph yet.
   std::int64_t componentOf(int submap, std::uint32_t index) const;

@@ -25,29 +25,16 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
   const std::size_t cap = params_.max_submaps > 0 ? static_cast<std::size_t>(params_.max_submaps) : topology.submapCount();
   merged_.assign(topology.submapCount(), 0);
   if (topology.submapCount() > 0) {
-    // The current submap, then its neighbours hop by hop, newest first within a hop, up to the cap.
-    const int current = topology.currentId();
-    submaps_.push_back(current);
-    merged_[current] = 1;
-    std::vector<int> ring{current};
-    for (int h = 0; h < params_.hops && !ring.empty() && submaps_.size() < cap; ++h) {
-      std::vector<int> next;
-      for (int s : ring)
-        for (int n : topology.neighbours(s))
-          if (!merged_[n]) {
-            merged_[n] = 1;
-            next.push_back(n);
-          }
-      std::sort(next.rbegin(), next.rend());
-      for (int n : next) {
-        if (submaps_.size() < cap) {
-          submaps_.push_back(n);
-        } else {
-          merged_[n] = 0;
-        }
-      }
-      ring.swap(next);
+    // The current submap, then its neighbours hop by hop, newest first within a hop (within() lists each hop by
+    // id), up to the cap.
+    std::vector<int> hop;
+    submaps_ = topology.within(topology.currentId(), params_.hops, &hop);
+    for (std::size_t begin = 1, end = 1; begin < submaps_.size(); begin = end) {
+      while (end < submaps_.size() && hop[end] == hop[begin]) ++end;
+      std::reverse(submaps_.begin() + static_cast<std::ptrdiff_t>(begin), submaps_.begin() + static_cast<std::ptrdiff_t>(end));
     }
+    if (submaps_.size() > cap) submaps_.resize(cap);
+    for (int id : submaps_) merged_[id] = 1;
   }
   if (params_.window_submaps && map != nullptr && components != nullptr && submaps_.size() < cap) {
     // The window's square in O; a submap joins when the box of one of its components, turned into O, meets it.

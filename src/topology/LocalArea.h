@@ -101,8 +101,8 @@ class LocalArea {
   std::vector<std::uint8_t> reachableFrom(std::uint32_t start) const;
   std::vector<std::uint8_t> reachableFrom(const std::vector<Start>& starts) const;
   // Dijkstra from starts to every node: the cost of the cheapest path (infinity where unreachable).
-  static constexpr std::uint32_t kNoNode = 0xffffffffu;
   void costsFrom(const std::vector<Start>& starts, std::vector<double>& cost) const;
+  static constexpr std::uint32_t kNoNode = 0xffffffffu;  // "no node of this graph" (a target beyond it)
 
   std::size_t memoryBytes() const;
 

@@ -175,9 +175,10 @@ std::vector<int> Topology::neighbours(int id) const {
   return out;
 }
 
-std::vector<int> Topology::within(int id, int hops) const {
+std::vector<int> Topology::within(int id, int hops, std::vector<int>* hop_counts) const {
   submap(id);
   std::vector<int> out{id};
+  if (hop_counts != nullptr) hop_counts->assign(1, 0);
   std::vector<int> frontier{id};
   std::vector<bool> seen(submaps_.size(), false);
   seen[id] = true;
@@ -191,6 +192,7 @@ std::vector<int> Topology::within(int id, int hops) const {
         }
     std::sort(next.begin(), next.end());
     out.insert(out.end(), next.begin(), next.end());
+    if (hop_counts != nullptr) hop_counts->insert(hop_counts->end(), next.size(), h + 1);
     frontier.swap(next);
   }
   return out;

@@ -103,8 +103,9 @@ class Topology {
   const std::vector<SubmapEdge>& edges() const { return edges_; }
   // Submaps joined to id by a topology edge.
   std::vector<int> neighbours(int id) const;
-  // Submaps within hops topology edges of id, id first, then by hop count and id.
-  std::vector<int> within(int id, int hops) const;
+  // Submaps within hops topology edges of id, id first, then by hop count and id; hop_counts (when given): the hop
+  // count of each, in the same order.
+  std::vector<int> within(int id, int hops, std::vector<int>* hop_counts = nullptr) const;
   const std::vector<SubmapLink>& links() const { return links_; }
   // Indices into links() of the links of submap id.
   const std::vector<std::uint32_t>& linksOf(int id) const;

@@ -105,6 +105,9 @@ TEST(Topology, StartsASubmapEveryIntervalOfTravelAndJoinsConsecutiveOnes) {
   EXPECT_EQ(t.neighbours(1), (std::vector<int>{0, 2}));
   EXPECT_EQ(t.within(0, 1), (std::vector<int>{0, 1}));
   EXPECT_EQ(t.within(0, 2), (std::vector<int>{0, 1, 2}));
+  std::vector<int> hops;
+  EXPECT_EQ(t.within(1, 1, &hops), (std::vector<int>{1, 0, 2}));
+  EXPECT_EQ(hops, (std::vector<int>{0, 1, 1}));
   for (int i = 0; i < 3; ++i) EXPECT_LT((t.anchorInOdometry(i).translation() - t.submap(i)->anchorOdometry().translation()).norm(), 1e-12);
   EXPECT_THROW(t.submap(3), hitmap::Error);
   EXPECT_THROW(Topology(Topology::Params{0.0, 3.0, {}}), hitmap::Error);
