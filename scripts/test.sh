@@ -10,7 +10,9 @@ extra=(-DHITMAP_WERROR=ON)
 if [[ "${1:-}" == "--sanitize" ]]; then
   build_dir="$root/build-asan"
   # Without -Werror: GCC's -fsanitize builds report false maybe-uninitialized warnings in <regex>/<functional>.
-  extra=(-DHITMAP_SANITIZE=ON -DHITMAP_BUILD_BENCHMARKS=OFF)
+  # -O1 -g1 (line tables only): half the compile time of -O2 -g, and the reports still name file and line.
+  extra=(-DHITMAP_SANITIZE=ON -DHITMAP_BUILD_BENCHMARKS=OFF
+         "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG")
   export HITMAP_BUILD_TYPE=RelWithDebInfo
 fi
 mkdir -p "$build_dir"

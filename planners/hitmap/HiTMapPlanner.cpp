@@ -38,6 +38,7 @@ HiTMapPlanner::HiTMapPlanner(const Params& p)
     throw Error("HiTMapPlanner: goal_distance must be euclidean or known_walls, got '" + p.goal_distance + "'");
   if (!(p.w_d >= 0.0) || !(p.w_l >= 0.0) || !std::isfinite(p.w_d) || !std::isfinite(p.w_l) || p.w_d + p.w_l <= 0.0)
     throw Error("HiTMapPlanner: w_d and w_l must be finite, >= 0 and not both 0");
+  if (!(p.w_r >= 0.0) || !std::isfinite(p.w_r)) throw Error("HiTMapPlanner: w_r must be finite and >= 0");
   if (!(p.hidden_start_penalty_m >= 0.0) || !std::isfinite(p.hidden_start_penalty_m))
     throw Error("HiTMapPlanner: hidden_start_penalty_m must be finite and >= 0");
   if (!(p.goal_radius_m > 0.0) || !(p.start_radius_m > 0.0))
@@ -53,6 +54,7 @@ HiTMapPlanner::HiTMapPlanner(const Params& p)
 
 void bindParams(io::ParamTable& t, const std::string& prefix, HiTMapPlanner::Params& p) {
   HITMAP_PARAM(t, prefix, p, w_d, "weight of the frontier's distance to the goal (paper 0.8)");
+  HITMAP_PARAM(t, prefix, p, w_r, "weight of the path length from the robot to the frontier (not the paper's: 0)");
   HITMAP_PARAM(t, prefix, p, w_l, "weight of the frontier's distance to the last chosen frontier (paper 0.2)");
   HITMAP_PARAM(t, prefix, p, goal_radius_m, "a reachable node this near the goal makes the goal known (backtrace)");
   HITMAP_PARAM(t, prefix, p, start_radius_m, "how far the robot's node may be");
@@ -208,21 +210,22 @@ Plan HiTMapPlanner::step(const PlannerInput& in) {
   // of the components the robot reaches beyond it.
   candidates_.clear();
   bool current_found = false;
-  auto utility = [&](const Vec2& f, double goal_distance) {
-    return params_.w_d * goal_distance + (last_frontier_ ? params_.w_l * (*last_frontier_ - f).norm() : 0.0);
+  auto utility = [&](const Vec2& f, double goal_distance, double robot_cost) {
+    return params_.w_d * goal_distance + (last_frontier_ ? params_.w_l * (*last_frontier_ - f).norm() : 0.0) +
+           params_.w_r * robot_cost;
   };
   double bound = std::numeric_limits<double>::infinity();  // the best Euclidean utility considered so far
-  auto consider = [&](const Vec2& f, std::uint32_t node, const FarTarget& target) {
+  auto consider = [&](const Vec2& f, std::uint32_t node, const FarTarget& target, double robot_cost) {
     // The node of the frontier being driven to (it may shift by a cell as the roadmap is re-placed) stays a candidate.
     const bool current = last_frontier_ && (*last_frontier_ - f).norm() <= kSameNodeM;
     if ((!current && (f - robot).norm() < params_.min_frontier_distance_m) || givenUp(f)) return;
     current_found = current_found || current;
-    candidates_.push_back({f, node, target});
-    bound = std::min(bound, utility(f, (f - in.goal_O).norm()));
+    candidates_.push_back({f, node, target, robot_cost});
+    bound = std::min(bound, utility(f, (f - in.goal_O).norm(), robot_cost));
   };
   for (std::size_t n = 0; n < nodes.size(); ++n)
     if (reached(n) && nodes[n].frontier && !is_start[n])
-      consider(nodes[n].position_O, static_cast<std::uint32_t>(n), FarTarget{});
+      consider(nodes[n].position_O, static_cast<std::uint32_t>(n), FarTarget{}, cost_[n]);
   // Frontier vertices beyond the local area, component by component in the order of a lower bound of their
   // utility (no vertex of a component is nearer to the goal, or to F_last, than its centroid less its radius):
   // once the bound reaches the best utility found, the rest cannot win and is not read, so the work does not grow
@@ -244,7 +247,8 @@ Plan HiTMapPlanner::step(const PlannerInput& in) {
     const auto& comp = graph.component(c);
     const bool may_hold_current = last_frontier_ && (centroids_O_[c] - *last_frontier_).norm() <= comp.radius_m + kSameNodeM;
     if (!known_walls_ && b >= bound && !may_hold_current) continue;
-    for (const FarTarget& t : farFrontiers(*in.map, c)) consider(t.position_O, topology::LocalArea::kNoNode, t);
+    for (const FarTarget& t : farFrontiers(*in.map, c))
+      consider(t.position_O, topology::LocalArea::kNoNode, t, component_cost_[c] + (t.position_O - centroids_O_[c]).norm());
   }
   candidate_points_.resize(candidates_.size());
   for (std::size_t i = 0; i < candidates_.size(); ++i) candidate_points_[i] = candidates_[i].position_O;
@@ -256,7 +260,7 @@ Plan HiTMapPlanner::step(const PlannerInput& in) {
   best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < candidates_.size(); ++i) {
     const Vec2& f = candidate_points_[i];
-    const double u = utility(f, goal_distances_[i]);
+    const double u = utility(f, goal_distances_[i], candidates_[i].robot_cost);
     if (u < best) {
       best = u;
       chosen = static_cast<int>(i);

@@ -47,6 +47,9 @@ class HiTMapPlanner : public ExplorationPlanner {
   struct Params {
     double w_d = 0.8;              // paper
     double w_l = 0.2;              // paper
+    // Not the paper's: a third term W_r * (path length from the robot to F); with goal_distance = known_walls and
+    // W_d = W_r = 1 the first two terms estimate the whole way to the goal through F (README: "The bug trap").
+    double w_r = 0.0;
     double goal_radius_m = 0.45;   // a node this close to the goal makes it known (about one lattice diagonal)
     double start_radius_m = 0.6;   // how far the robot's node may be
     // A start node whose straight segment from the robot is free only on the optimistic mask (it crosses cells the
@@ -108,6 +111,9 @@ class HiTMapPlanner : public ExplorationPlanner {
     Vec2 position_O = Vec2::Zero();
     std::uint32_t node = 0;  // in the local area, or LocalArea::kNoNode for a far one
     FarTarget far;
+    // The path length from the robot: the local area's Dijkstra cost; for a far one the component route's cost to
+    // the component's centroid plus the straight line from there.
+    double robot_cost = 0.0;
   };
   // The component graph searched from the components the robot reaches in the local area (cost_ set).
   void searchBeyond(const HiTMap& map, const topology::LocalArea& area);

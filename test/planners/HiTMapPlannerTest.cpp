@@ -1,7 +1,7 @@
 // HiTMapPlanner's goal distance (issue 5): ObstacleMemory's known_walls distance on hand-made local maps - a wall
 // between goal and point (the hand-computed 8-connected detour), open space (the Euclidean distance within a
 // coarse cell's diagonal), a wall seen clear again, a goal walled in, and the search kept between calls against a
-// fresh one - and the hitmap.goal_distance option (parsing, bad values naming the key).
+// fresh one - and the hitmap.goal_distance and hitmap.w_r options (parsing, bad values naming the key).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -198,4 +198,13 @@ TEST(HiTMapPlannerParams, GoalDistanceParsesAndBadValuesNameTheKey) {
   bad = p;
   bad.known_walls_min_fraction = 1.5;
   refused(bad, "known_walls_min_fraction");
+  // The robot-distance term: 0 (the paper's two terms) unless set; negative or not finite refused.
+  EXPECT_EQ(p.w_r, 0.0);
+  table.set("hitmap.w_r=1.5");
+  EXPECT_DOUBLE_EQ(p.w_r, 1.5);
+  bad = p;
+  bad.w_r = -1.0;
+  refused(bad, "w_r");
+  bad.w_r = std::numeric_limits<double>::quiet_NaN();
+  refused(bad, "w_r");
 }

@@ -1,0 +1,61 @@
+// HiTMapPlanner's optional third utility term, W_r * (path length from the robot to F) (not the paper's; issue 5):
+// with goal_distance = known_walls, W_d = W_r = 1 and W_l = 0.2 the utility estimates the whole way to the goal
+// through F, and in the low-wall scene (seed 1) the robot drives straight round the wall instead of clearing the
+// frontiers nearest the goal first. Checked against the ground-truth shortest route: the paper's utility drives
+// more than twice its length, the three terms within 1.3x; both reach the goal without collision.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "hitmap/navigation/GroundTruth.h"
+#include "hitmap/navigation/NavigationAgent.h"
+#include "hitmap/planners/hitmap/HiTMapPlanner.h"
+#include "hitmap/sim/Episode.h"
+#include "hitmap/world/WorldLoader.h"
+#include "support/NavigationConfig.h"
+
+namespace {
+
+hitmap::sim::EpisodeResult drive(const hitmap::world::World& world, const hitmap::planners::HiTMapPlanner::Params& p) {
+  const auto config = hitmap::test::simAgentConfig();
+  hitmap::navigation::NavigationAgent agent(config, std::make_unique<hitmap::planners::HiTMapPlanner>(p));
+  const auto& q = world.queries().front();
+  hitmap::sim::EpisodeParams e;
+  e.seed = 1;
+  e.max_frames = 1500;
+  return hitmap::sim::runEpisode(world, hitmap::Pose2(q.start.x(), q.start.y(), q.start_yaw), q.goal, agent, e);
+}
+
+}  // namespace
+
+TEST(RobotDistanceTerm, TakesTheLowWallRunWithinAThirdOfTheShortestRoute) {
+  SCOPED_TRACE("scene:lowwall, seed 1");
+  const auto world = hitmap::world::loadWorld("scene:lowwall");
+  const auto& q = world.queries().front();
+  const hitmap::sim::EpisodeParams defaults;
+  const double optimal = hitmap::navigation::shortestGroundTruthPath(
+                             world, q.start, q.goal, hitmap::test::simAgentConfig().map.mapper.inflation.robot_radius_m,
+                             defaults.goal_tolerance_m)
+                             .length_m;
+  ASSERT_TRUE(std::isfinite(optimal));
+
+  const hitmap::planners::HiTMapPlanner::Params paper;
+  hitmap::planners::HiTMapPlanner::Params three = paper;
+  three.goal_distance = "known_walls";
+  three.w_d = 1.0;
+  three.w_r = 1.0;
+  three.w_l = 0.2;
+  const auto a = drive(world, paper);
+  const auto b = drive(world, three);
+  std::cout << "optimal " << optimal << " m; paper's utility " << a.frames << " frames, " << a.path_length_m
+            << " m; with W_r " << b.frames << " frames, " << b.path_length_m << " m\n";
+  ASSERT_EQ(a.termination, hitmap::sim::Termination::Goal) << hitmap::sim::terminationName(a.termination);
+  ASSERT_EQ(b.termination, hitmap::sim::Termination::Goal) << hitmap::sim::terminationName(b.termination);
+  EXPECT_GT(a.path_length_m, 2.0 * optimal);
+  EXPECT_LE(b.path_length_m, 1.3 * optimal);
+  EXPECT_GE(b.path_length_m, optimal - 0.3);  // the route bounds any drive from below
+  EXPECT_LT(b.frames, a.frames / 2);
+}
