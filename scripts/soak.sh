@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Soak run (issue 7; not in the default suite): a long drifted patrol round the ring road of the `large` scene with
 # place recognition (a loop closure every lap), then a report of what must hold: no crash, no collision, active
-# memory bounded, stored memory against the explored area. Usage: scripts/soak.sh [FRAMES] [SIZE_M] [OUT]
+# memory bounded, stored memory against the explored area. The waypoints move with the loop corrections
+# (controller.goal_follows_corrections): left in the drifting odometry frame, the robot stops where it believes a
+# corner is, metres from the true one, after a few laps. Usage: scripts/soak.sh [FRAMES] [SIZE_M] [OUT]
 # (defaults 20000 frames, 100 m, results/soak). Needs the build (scripts/build.sh build).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -18,6 +20,7 @@ start=$(date +%s)
 "$root/build/bin/hitmap" navigate --world "scene:large?size_m=$size" --start 3,3,0 "${via[@]}" --goal "$far,3" \
   --max-frames "$frames" --set episode.place_recognition=true --set episode.drift.trans_noise_per_m=0.01 \
   --set episode.drift.rot_noise_per_m=0.002 --set episode.goal_tolerance_m=1.5 --set episode.stuck_window_s=120 \
+  --set controller.goal_follows_corrections=true \
   --out "$out" > "$out/stdout.txt"
 echo "soak: $(( $(date +%s) - start )) s of wall time"
 /usr/bin/python3 "$root/scripts/soak_report.py" "$out"
