@@ -12,8 +12,8 @@ worlds:
   - scene:campus
   - scene:forest
   - scene:slopes
-  - {world: ../../shared/data/sdf/turtlebot3_dqn_stages/turtlebot3_stage_1.world, name: stage1, start: [-1.5, -1.5, 0], goal: [1.5, 1.5]}
-  - {world: ../../shared/data/movingai/arena/arena.map?cell_size=0.5, scen: ../../shared/data/movingai/arena/arena.map.scen, queries: [100, 150]}
+  - {world: ../../shared/data/sdf/turtlebot3_dqn_stages/worlds/turtlebot3_dqn_stage1.world, name: stage1, start: [-1.5, -1.5, 0], goal: [1.5, 1.5]}
+  - {world: "../../shared/data/movingai/arena/arena.map?cell_size=0.5", scen: ../../shared/data/movingai/arena/arena.map.scen, queries: [100, 150]}
 planners:
   - hitmap
   - gem_costmap

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <set>
 #include <string>
 
@@ -128,6 +129,30 @@ TEST(ExperimentTest, ValidationGivesTheSettingsNavigateLogs) {
   EXPECT_EQ(value("w_l"), "0.5");
   EXPECT_EQ(settings[r.index].max_frames, 50);
   EXPECT_DOUBLE_EQ(settings[r.index].frame_period_s, 0.5);
+}
+
+// Every experiment file shipped in experiments/ loads, expands and passes validation (planners.yaml did not load:
+// an unquoted "?" in a flow mapping is a YAML error, and its stage-1 world path was wrong). Loading checks that the
+// world files exist (../shared/data; skipped, saying so, without it).
+TEST(ExperimentTest, EveryShippedExperimentFileLoadsExpandsAndValidates) {
+  namespace fs = std::filesystem;
+  if (!fs::exists(HITMAP_SHARED_DATA_DIR))
+    GTEST_SKIP() << "no " << HITMAP_SHARED_DATA_DIR << ": planners.yaml names worlds in it";
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(HITMAP_SOURCE_DIR) / "experiments")) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    ++files;
+    try {
+      const Experiment e = loadExperiment(entry.path().string());
+      const RunMatrix m = expandMatrix(e);
+      EXPECT_FALSE(m.runs.empty());
+      EXPECT_EQ(validateMatrix(e, m).size(), m.runs.size());
+    } catch (const Error& err) {
+      ADD_FAILURE() << err.what();
+    }
+  }
+  EXPECT_GE(files, 6);  // the paper's three, ablation_weights, planners, scaling
 }
 
 struct BadCase {
