@@ -100,6 +100,9 @@ int navigateCommand(const std::vector<std::string>& argv) {
   const std::string uri = args.require("--world");
   const std::string out = args.require("--out");
   const auto seed = static_cast<std::uint64_t>(args.getInteger("--seed", 1, 0));
+  // A planner with its own random numbers (nbv, aep, ompl:*) takes the episode's seed unless a config file or
+  // --set gives it one: else a sweep over seeds would run the same tree for every seed.
+  if (table.has(planner_prefix + ".seed")) table.set(planner_prefix + ".seed=" + std::to_string(seed));
   applyConfig(args, table);
   if (args.has("--max-frames")) config.episode.max_frames = static_cast<int>(args.getInteger("--max-frames", 1500, 1));
   binding.applyTo(config);

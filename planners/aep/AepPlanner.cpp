@@ -33,7 +33,7 @@ AepPlanner::AepPlanner(const Params& p)
 }
 
 void bindParams(io::ParamTable& t, const std::string& prefix, AepPlanner::Params& p) {
-  HITMAP_PARAM(t, prefix, p, seed, "seed of the planner's own random numbers (the tree's samples)");
+  HITMAP_PARAM(t, prefix, p, seed, "seed of the planner's own random numbers (the tree's samples; navigate: --seed unless set)");
   HITMAP_PARAM(t, prefix, p, min_nodes, "the tree grows to at least this many nodes (AEP init_iterations)");
   HITMAP_PARAM(t, prefix, p, max_nodes, "and at most this many while the score is below zero_gain (AEP cutoff_iterations)");
   HITMAP_PARAM(t, prefix, p, max_samples, "sampling attempts per planning step");

@@ -33,7 +33,7 @@ NbvPlanner::NbvPlanner(const Params& p)
 }
 
 void bindParams(io::ParamTable& t, const std::string& prefix, NbvPlanner::Params& p) {
-  HITMAP_PARAM(t, prefix, p, seed, "seed of the planner's own random numbers (the tree's samples)");
+  HITMAP_PARAM(t, prefix, p, seed, "seed of the planner's own random numbers (the tree's samples; navigate: --seed unless set)");
   HITMAP_PARAM(t, prefix, p, min_nodes, "the tree grows to at least this many nodes (NBVP initial_iterations)");
   HITMAP_PARAM(t, prefix, p, max_nodes, "and at most this many while no gain is found (NBVP cutoff_iterations)");
   HITMAP_PARAM(t, prefix, p, max_samples, "sampling attempts per planning step");

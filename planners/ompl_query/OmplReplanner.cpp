@@ -158,7 +158,7 @@ OmplReplanner::OmplReplanner(const std::string& planner, const Params& p) : plan
 
 void bindParams(io::ParamTable& t, const std::string& prefix, OmplReplanner::Params& p) {
   HITMAP_PARAM(t, prefix, p, plan_time_s, "time each frame's OMPL planner runs (s)");
-  HITMAP_PARAM(t, prefix, p, seed, "seed of the samplers (derived per frame)");
+  HITMAP_PARAM(t, prefix, p, seed, "seed of the samplers, derived per frame (navigate: --seed unless set)");
   HITMAP_PARAM(t, prefix, p, start_radius_m, "how far a robot on a cell that is not free moves to a free one");
   HITMAP_PARAM(t, prefix, p, goal_radius_m, "how far a goal on a cell that is not free moves to a free one");
   t.addChoice(io::ParamTable::join(prefix, "checker"), &p.checker, {"grid", "fcl"}, "validity checker");

@@ -312,6 +312,25 @@ TEST(Navigate, AnUnreachableGoalIsAResultNotAnError) {
   EXPECT_EQ(s["frames"].get<int>(), 30);
 }
 
+TEST(Navigate, APlannersOwnSeedIsTheEpisodesUnlessSet) {
+  // nbv samples its tree from its own seed: --seed gives it, so a sweep over seeds runs different trees; --set wins.
+  auto plannerSeed = [](const NavRun& run) {
+    return json::parse(readFile(run.dir / "summary.json"))["config"]["nbv"]["seed"].get<int>();
+  };
+  const std::vector<std::string> base = {"navigate", "--world", "scene:forest", "--planner", "nbv", "--max-frames", "3"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = base;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  const NavRun two = navigate(with({"--seed", "2"}), "nbv_seed_2");
+  ASSERT_EQ(two.result.exit_code, 0) << two.result.err;
+  EXPECT_EQ(plannerSeed(two), 2);
+  const NavRun set = navigate(with({"--seed", "2", "--set", "nbv.seed=5"}), "nbv_seed_set");
+  ASSERT_EQ(set.result.exit_code, 0) << set.result.err;
+  EXPECT_EQ(plannerSeed(set), 5);
+}
+
 TEST(Navigate, HelpListsEveryParameterGroup) {
   const auto r = runHitmap({"navigate", "--help", "--planner", "gem_costmap"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
