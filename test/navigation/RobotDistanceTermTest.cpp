@@ -11,25 +11,9 @@
 #include <string>
 
 #include "hitmap/navigation/GroundTruth.h"
-#include "hitmap/navigation/NavigationAgent.h"
 #include "hitmap/planners/hitmap/HiTMapPlanner.h"
-#include "hitmap/sim/Episode.h"
 #include "hitmap/world/WorldLoader.h"
 #include "support/NavigationConfig.h"
-
-namespace {
-
-hitmap::sim::EpisodeResult drive(const hitmap::world::World& world, const hitmap::planners::HiTMapPlanner::Params& p) {
-  const auto config = hitmap::test::simAgentConfig();
-  hitmap::navigation::NavigationAgent agent(config, std::make_unique<hitmap::planners::HiTMapPlanner>(p));
-  const auto& q = world.queries().front();
-  hitmap::sim::EpisodeParams e;
-  e.seed = 1;
-  e.max_frames = 1500;
-  return hitmap::sim::runEpisode(world, hitmap::Pose2(q.start.x(), q.start.y(), q.start_yaw), q.goal, agent, e);
-}
-
-}  // namespace
 
 TEST(RobotDistanceTerm, TakesTheLowWallRunWithinAThirdOfTheShortestRoute) {
   SCOPED_TRACE("scene:lowwall, seed 1");
@@ -42,14 +26,15 @@ TEST(RobotDistanceTerm, TakesTheLowWallRunWithinAThirdOfTheShortestRoute) {
                              .length_m;
   ASSERT_TRUE(std::isfinite(optimal));
 
-  const hitmap::planners::HiTMapPlanner::Params paper;
-  hitmap::planners::HiTMapPlanner::Params three = paper;
+  using hitmap::planners::HiTMapPlanner;
+  const HiTMapPlanner::Params paper;
+  HiTMapPlanner::Params three = paper;
   three.goal_distance = "known_walls";
   three.w_d = 1.0;
   three.w_r = 1.0;
   three.w_l = 0.2;
-  const auto a = drive(world, paper);
-  const auto b = drive(world, three);
+  const auto a = hitmap::test::runQuery(world, std::make_unique<HiTMapPlanner>(paper), 1, 1500);
+  const auto b = hitmap::test::runQuery(world, std::make_unique<HiTMapPlanner>(three), 1, 1500);
   std::cout << "optimal " << optimal << " m; paper's utility " << a.frames << " frames, " << a.path_length_m
             << " m; with W_r " << b.frames << " frames, " << b.path_length_m << " m\n";
   ASSERT_EQ(a.termination, hitmap::sim::Termination::Goal) << hitmap::sim::terminationName(a.termination);

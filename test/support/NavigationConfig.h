@@ -2,6 +2,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "hitmap/navigation/NavigationAgent.h"
 #include "hitmap/planners/Registry.h"
@@ -24,16 +25,23 @@ inline navigation::NavigationAgent::Params simAgentConfig() {
 }
 
 // One episode of `planner` from the world's first query, with the simulation defaults and `seed`.
-inline sim::EpisodeResult runQuery(const world::World& world, const std::string& planner, std::uint64_t seed,
-                                   int max_frames, std::unique_ptr<navigation::NavigationAgent>* agent_out = nullptr) {
+inline sim::EpisodeResult runQuery(const world::World& world, std::unique_ptr<planners::ExplorationPlanner> planner,
+                                   std::uint64_t seed, int max_frames,
+                                   std::unique_ptr<navigation::NavigationAgent>* agent_out = nullptr) {
   const auto& q = world.queries().front();
-  auto agent = std::make_unique<navigation::NavigationAgent>(simAgentConfig(), planners::makePlanner(planner));
+  auto agent = std::make_unique<navigation::NavigationAgent>(simAgentConfig(), std::move(planner));
   sim::EpisodeParams p;
   p.seed = seed;
   p.max_frames = max_frames;
   const auto r = sim::runEpisode(world, Pose2(q.start.x(), q.start.y(), q.start_yaw), q.goal, *agent, p);
   if (agent_out) *agent_out = std::move(agent);
   return r;
+}
+
+// The same with the registry's planner `planner`, its default parameters.
+inline sim::EpisodeResult runQuery(const world::World& world, const std::string& planner, std::uint64_t seed,
+                                   int max_frames, std::unique_ptr<navigation::NavigationAgent>* agent_out = nullptr) {
+  return runQuery(world, planners::makePlanner(planner), seed, max_frames, agent_out);
 }
 
 }  // namespace hitmap::test
