@@ -93,6 +93,9 @@ HeightFieldBuilder::Params HeightFieldBuilder::paramsFromOptions(const Options& 
   p.ground_band_m = options.getDouble("ground_band", p.ground_band_m);
   p.fill_holes = options.getInt("fill_holes", p.fill_holes);
   p.overhead_window_m = options.getDouble("overhead_window", p.overhead_window_m);
+  p.max_cells = options.getDouble("max_cells", p.max_cells);
+  if (!(p.max_cells >= 1.0) || !std::isfinite(p.max_cells))
+    throw Error(fileError(path, "option 'max_cells' must be a number of cells >= 1, got " + number(p.max_cells)));
   if (!(p.overhead_window_m >= 0.0))
     throw Error(fileError(path, "option 'overhead_window' must be >= 0 metres (0 = off), got " +
                                     number(p.overhead_window_m)));
@@ -114,9 +117,9 @@ HeightFieldBuilder::HeightFieldBuilder(const Params& params) : params_(params) {
   if (!(params_.resolution_m > 0.0) || !std::isfinite(params_.resolution_m))
     throw Error("HeightFieldBuilder: resolution must be a positive number of metres");
   if (!(params_.ceiling_m > 0.0) || params_.min_points < 1 || !(params_.ground_band_m >= 0.0) ||
-      params_.fill_holes < 0 || params_.fill_holes > 8)
+      params_.fill_holes < 0 || params_.fill_holes > 8 || !(params_.max_cells >= 1.0))
     throw Error("HeightFieldBuilder: parameters out of range (ceiling > 0, min_points >= 1, ground_band >= 0, "
-                "fill_holes 0..8)");
+                "fill_holes 0..8, max_cells >= 1)");
 }
 
 bool HeightFieldBuilder::addPoint(double x, double y, double z) {
@@ -154,6 +157,11 @@ World HeightFieldBuilder::build(const std::string& name, const std::string& sour
   }
   const int size_x = cellsNeeded(min_x, pmax_x, bmax_x, res);
   const int size_y = cellsNeeded(min_y, pmax_y, bmax_y, res);
+  if (static_cast<double>(size_x) * size_y > params_.max_cells)
+    throw Error(fileError(source, "the data spans " + number(size_x * res) + " x " + number(size_y * res) + " m: " +
+                                      number(static_cast<double>(size_x) * size_y) + " cells of " + number(res) +
+                                      " m, more than max_cells (" + number(params_.max_cells) +
+                                      "); a stray point far from the rest? Use a coarser resolution or ?max_cells=N"));
   // The constructor refuses grids that are too large before anything big is allocated here.
   World world(name, source, min_x, min_y, size_x, size_y, res);
 

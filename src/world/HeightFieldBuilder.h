@@ -49,6 +49,9 @@ class HeightFieldBuilder {
     double ground_band_m = 0.1;  // thickness of the band that supports the ground
     int fill_holes = 0;          // min non-void 8-neighbours for filling a void cell; 0 = off
     double overhead_window_m = 1.0;  // see "overhead-only cells" above; 0 = off
+    // The grid over the points' extent may hold at most this many cells (8 bytes each): one stray point far from
+    // the rest (a driver's junk value, a wrong unit) would otherwise ask for gigabytes and minutes of filling.
+    double max_cells = 5.0e7;
   };
 
   // What build() saw, for warnings and tests.

@@ -1,6 +1,7 @@
 // loadPcdWorld(): a PCD point cloud through PCL into the height field (HeightFieldBuilder holds the algorithm).
 // PCL headers stay in this file: they are slow to compile.
 
+#include <pcl/common/io.h>
 #include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_cloud.h>
@@ -67,35 +68,84 @@ void checkBodySize(const std::string& path, const pcl::PCLPointCloud2& header, i
 // PCL's readHeader() itself resizes the cloud's buffer to WIDTH x HEIGHT x point size, so a header of a few bytes
 // could make it allocate gigabytes (fuzzing found it). This scans the header first and refuses a point count the
 // body cannot hold: binary bodies hold every byte, ascii ones at least two characters per value ("0 "), and
-// binary_compressed ones (LZF expands at most about 100 times) at most 128 times their size. Headers it cannot
-// make sense of are left to PCL, which refuses them.
+// binary_compressed ones (LZF expands at most about 100 times) at most 128 times their size. The numbers of
+// WIDTH, HEIGHT, POINTS, SIZE and COUNT must be plain whole numbers within PCL's range: PCL reads them with
+// `istream >> int`, which turns a word like 1333...3 into INT_MAX, and then allocates for it (fuzzing found a
+// 36-point file asking for 154 GB). Other headers it cannot make sense of are left to PCL, which refuses them.
+constexpr std::uint64_t kMaxHeaderNumber = 2147483647;  // PCL's int
+constexpr std::uint64_t kMaxFieldCount = 1u << 24;       // values of one field in a point
+constexpr std::uint64_t kMaxFieldBytes = 8;              // a double
+
 void checkPromisedSize(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::vector<std::uint64_t> sizes, counts;
+  std::vector<std::string> fields, types;
   std::uint64_t width = 0, height = 1, points = 0;
   std::string line, data;
-  std::uint64_t header_bytes = 0;
-  while (data.empty() && std::getline(in, line)) {
-    header_bytes += line.size() + 1;
+  std::uint64_t read_bytes = 0, header_bytes = 0;
+  // As PCL reads a header: line by line up to the first line that is no header line (DATA does not end it: a later
+  // DATA line moves the body, a later FIELDS line replaces the fields).
+  while (std::getline(in, line)) {
+    read_bytes += line.size() + 1;
     std::istringstream words(line);
     std::string key;
     if (!(words >> key) || key[0] == '#') continue;
-    std::vector<std::uint64_t>* list = key == "SIZE" ? &sizes : key == "COUNT" ? &counts : nullptr;
-    std::uint64_t v = 0;
-    if (list) {
-      while (words >> v) list->push_back(v);
-    } else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
-      if (!(words >> v)) return;
-      (key == "WIDTH" ? width : key == "HEIGHT" ? height : points) = v;
-    } else if (key == "DATA") {
-      words >> data;
+    auto wholeNumber = [&](const std::string& word, std::uint64_t max) {
+      const std::string shown = word.size() > 24 ? word.substr(0, 21) + "..." : word;
+      if (word.empty() || word.size() > 19 || word.find_first_not_of("0123456789") != std::string::npos)
+        throw Error(fileError(path, "header line " + key + ": '" + shown + "' is not a whole number"));
+      const std::uint64_t v = std::stoull(word);
+      if (v > max) throw Error(fileError(path, "header line " + key + ": " + word + " is more than " + std::to_string(max)));
+      return v;
+    };
+    // PCL matches the start of the first word ("SIZEUNT 1 1 1" is a SIZE line, "DATAscii" a DATA line): so do we.
+    auto is = [&](const char* prefix) { return key.rfind(prefix, 0) == 0; };
+    std::string word;
+    if (is("VERSION") || is("VIEWPOINT")) {
+      continue;
+    } else if (is("FIELDS") || is("COLUMNS")) {
+      fields.clear();
+      while (words >> word) fields.push_back(word);
+    } else if (is("SIZE") || is("COUNT")) {
+      std::vector<std::uint64_t>& list = is("SIZE") ? sizes : counts;
+      list.clear();
+      while (words >> word) list.push_back(wholeNumber(word, is("SIZE") ? kMaxFieldBytes : kMaxFieldCount));
+    } else if (is("TYPE")) {
+      types.clear();
+      while (words >> word) types.push_back(word);
+    } else if (is("WIDTH") || is("HEIGHT") || is("POINTS")) {
+      if (!(words >> word)) return;
+      (is("WIDTH") ? width : is("HEIGHT") ? height : points) = wholeNumber(word, kMaxHeaderNumber);
+    } else if (is("DATA")) {
+      words >> word;  // PCL: binary_compressed, binary, anything else is ascii
+      data = word.rfind("binary_compressed", 0) == 0 ? "binary_compressed" : word.rfind("binary", 0) == 0 ? "binary" : "ascii";
+      header_bytes = read_bytes;
+    } else {
+      break;
     }
+  }
+  // PCL maps x, y and z onto PointXYZ's floats whatever their SIZE says: a SIZE 1 field is copied 4 bytes wide, past
+  // the end of its buffer (ASan, fuzzing). Each field needs its SIZE and TYPE (and COUNT when given), and x, y, z
+  // must be floats.
+  if (!fields.empty()) {
+    auto mismatch = [&](const char* what, std::size_t n) {
+      return Error(fileError(path, "not a readable PCD file (" + std::to_string(fields.size()) + " FIELDS but " +
+                                       std::to_string(n) + " " + what + " values)"));
+    };
+    if (sizes.size() != fields.size()) throw mismatch("SIZE", sizes.size());
+    if (types.size() != fields.size()) throw mismatch("TYPE", types.size());
+    if (!counts.empty() && counts.size() != fields.size()) throw mismatch("COUNT", counts.size());
+    for (std::size_t i = 0; i < fields.size(); ++i)
+      if ((fields[i] == "x" || fields[i] == "y" || fields[i] == "z") &&
+          (types[i] != "F" || sizes[i] != 4 || (!counts.empty() && counts[i] != 1)))
+        throw Error(fileError(path, "field " + fields[i] + " must be a float (TYPE F, SIZE 4, COUNT 1), got TYPE " +
+                                        types[i] + ", SIZE " + std::to_string(sizes[i]) + ", COUNT " +
+                                        std::to_string(counts.empty() ? 1 : counts[i])));
   }
   if (data.empty() || sizes.empty()) return;
   std::uint64_t values = 0, point_bytes = 0;
   for (std::size_t i = 0; i < sizes.size(); ++i) {
     const std::uint64_t count = i < counts.size() ? counts[i] : 1;
-    if (count > (1u << 24) || sizes[i] > 8) return;  // nonsense PCL refuses itself
     values += count;
     point_bytes += count * sizes[i];
   }
@@ -116,6 +166,30 @@ void checkPromisedSize(const std::string& path) {
     throw Error(fileError(path, "header promises " + std::to_string(static_cast<std::uint64_t>(promised)) +
                                     " points of " + std::to_string(point_bytes) + " bytes, more than the " +
                                     std::to_string(body) + " bytes of " + data + " data after the header can hold"));
+}
+
+// What PCL made of the header, as its read() will use it: pcl::fromPCLPointCloud2 copies x, y, z as floats from
+// each point's field offsets, for width x height points of point_step bytes, without checking that layout against
+// the fields or the buffer readHeader() sized from POINTS (fuzzing: heap-buffer-overflows in PCL on headers that
+// contradict themselves). Every field must end within a point, x, y, z must be one FLOAT32 each, and the buffer
+// must hold width x height points.
+void checkParsedLayout(const std::string& path, const pcl::PCLPointCloud2& header) {
+  for (const pcl::PCLPointField& f : header.fields) {
+    const std::uint64_t end = static_cast<std::uint64_t>(f.offset) +
+                              static_cast<std::uint64_t>(pcl::getFieldSize(f.datatype)) * f.count;
+    if (end > header.point_step)
+      throw Error(fileError(path, "not a readable PCD file (field " + f.name + " ends at byte " + std::to_string(end) +
+                                      " of a " + std::to_string(header.point_step) + "-byte point)"));
+    if ((f.name == "x" || f.name == "y" || f.name == "z") &&
+        (f.datatype != pcl::PCLPointField::FLOAT32 || f.count != 1))
+      throw Error(fileError(path, "field " + f.name + " must be one float (TYPE F, SIZE 4, COUNT 1)"));
+  }
+  const std::uint64_t need = static_cast<std::uint64_t>(header.width) * header.height * header.point_step;
+  if (header.data.size() < need)
+    throw Error(fileError(path, "not a readable PCD file (WIDTH x HEIGHT = " +
+                                    std::to_string(static_cast<std::uint64_t>(header.width) * header.height) +
+                                    " points, but POINTS makes room for " +
+                                    std::to_string(header.point_step ? header.data.size() / header.point_step : 0) + ")"));
 }
 
 }  // namespace
@@ -147,6 +221,7 @@ World loadPcdWorld(const std::string& path, const Options& options) {
         throw Error(fileError(path, "PCD has no x, y, z fields"));
       if (static_cast<std::uintmax_t>(header.width) * header.height == 0)
         throw Error(fileError(path, "point cloud is empty (0 points)"));
+      checkParsedLayout(path, header);
       checkBodySize(path, header, data_type, data_idx);
       if (pcl::io::loadPCDFile(path, cloud) < 0) throw Error(fileError(path, "PCL cannot parse the point data"));
     } catch (const Error&) {

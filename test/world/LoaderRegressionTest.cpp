@@ -65,6 +65,65 @@ TEST_F(LoaderRegressionTest, PcdBinaryAndCompressedHeadersPromisingTooMuchAreRef
                      "data after the header can hold");
 }
 
+// COUNT 1333...3 (94 digits; fuzz/findings/pcd-crash-2ba5...): PCL reads it with istream >> int as INT_MAX and
+// allocated 154 GB for 36 points. Header numbers that are no plain whole number, or beyond PCL's range, are refused.
+TEST_F(LoaderRegressionTest, PcdHeaderNumbersPclWouldMisreadAreRefused) {
+  auto pcd = [&](const std::string& name, const std::string& count, const std::string& width) {
+    return write(name, "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT " + count + "\nWIDTH " + width +
+                           "\nHEIGHT 1\nPOINTS 2\nDATA ascii\n0 0 0\n0 0.3 0\n");
+  };
+  const std::string huge = pcd("huge_count.pcd", "1 " + std::string(94, '3') + " 1", "2");
+  EXPECT_EQ(errorOf([&] { loadPcdWorld(huge, Options(huge)); }),
+            huge + ": header line COUNT: '333333333333333333333...' is not a whole number");
+  const std::string big = pcd("big_count.pcd", "1 33554432 1", "2");
+  EXPECT_EQ(errorOf([&] { loadPcdWorld(big, Options(big)); }), big + ": header line COUNT: 33554432 is more than 16777216");
+  const std::string negative = pcd("negative_width.pcd", "1 1 1", "-2");
+  EXPECT_EQ(errorOf([&] { loadPcdWorld(negative, Options(negative)); }),
+            negative + ": header line WIDTH: '-2' is not a whole number");
+  const std::string wide = pcd("wide.pcd", "1 1 1", "4294967298");
+  EXPECT_EQ(errorOf([&] { loadPcdWorld(wide, Options(wide)); }),
+            wide + ": header line WIDTH: 4294967298 is more than 2147483647");
+}
+
+// "SIZEUNT 1 1 1" and no TYPE line (fuzz/findings/pcd-crash-62ac...): PCL takes the line for SIZE (it matches the
+// start of the word), then copies each 1-byte x, y, z 4 bytes wide into PointXYZ, past the end of its buffer
+// (AddressSanitizer: heap-buffer-overflow in pcl::fromPCLPointCloud2).
+TEST_F(LoaderRegressionTest, PcdFieldsWithoutFloatSizeAndTypeAreRefused) {
+  const std::string body = "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n0 0 0\n0 0.3 0\n";
+  const std::string no_type = write("no_type.pcd", "VERSION .7\nFIELDS x y z\nSIZEUNT 1 1 1\n" + body);
+  EXPECT_EQ(errorOf([&] { loadPcdWorld(no_type, Options(no_type)); }),
+            no_type + ": not a readable PCD file (3 FIELDS but 0 TYPE values)");
+  const std::string bytes = write("byte_xyz.pcd", "VERSION .7\nFIELDS x y z\nSIZE 1 1 1\nTYPE F F F\n" + body);
+  EXPECT_EQ(errorOf([&] { loadPcdWorld(bytes, Options(bytes)); }),
+            bytes + ": field x must be a float (TYPE F, SIZE 4, COUNT 1), got TYPE F, SIZE 1, COUNT 1");
+  const std::string doubles = write("double_z.pcd", "VERSION .7\nFIELDS x y z\nSIZE 4 4 8\nTYPE F F F\n" + body);
+  EXPECT_EQ(errorOf([&] { loadPcdWorld(doubles, Options(doubles)); }),
+            doubles + ": field z must be a float (TYPE F, SIZE 4, COUNT 1), got TYPE F, SIZE 8, COUNT 1");
+  // A DATA line does not end PCL's header (fuzz/findings/pcd-crash-7aff...: fields defined after a first DATA line):
+  // the lines after it count as PCL counts them.
+  const std::string late = write("late_fields.pcd", "VERSION .7\nDATA ascii\nFIELDS x y z\nSIZE 1 1 1\nTYPE F F F\n" + body);
+  EXPECT_EQ(errorOf([&] { loadPcdWorld(late, Options(late)); }),
+            late + ": field x must be a float (TYPE F, SIZE 4, COUNT 1), got TYPE F, SIZE 1, COUNT 1");
+  // Other fields may be anything PCL reads: an 8-bit intensity next to float x, y, z loads.
+  const std::string mixed = write("mixed.pcd", "VERSION .7\nFIELDS x y z i\nSIZE 4 4 4 1\nTYPE F F F U\nCOUNT 1 1 1 1\n"
+                                               "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n0.5 0.5 0 7\n1.5 0.5 0 9\n");
+  Options options(mixed);
+  options.set("resolution", "1");
+  EXPECT_EQ(loadPcdWorld(mixed, options).sizeX(), 2);
+}
+
+// Fields redefined after POINTS (fuzz/findings/pcd-crash-a60a...: a second header glued into the first):
+// readHeader() sizes the buffer at the POINTS line from the 12-byte points then declared, pcl::fromPCLPointCloud2
+// then reads points of the 16 bytes declared later, past the buffer's end.
+TEST_F(LoaderRegressionTest, PcdWhoseFieldsGrowAfterItsPointsLineIsRefused) {
+  const std::string path = write("late_growth.pcd",
+                                 "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\n"
+                                 "POINTS 2\nFIELDS x y z i\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nDATA ascii\n"
+                                 "0 0 0 1\n0 0.3 0 1\n");
+  EXPECT_EQ(errorOf([&] { loadPcdWorld(path, Options(path)); }),
+            path + ": not a readable PCD file (WIDTH x HEIGHT = 2 points, but POINTS makes room for 1)");
+}
+
 TEST_F(LoaderRegressionTest, PcdThatHoldsWhatItPromisesStillLoads) {
   // 2 x 2 points on the floor, 1 m apart, at resolution 1: four ground cells at z = 0.
   const std::string path = write("fine.pcd",
@@ -81,6 +140,30 @@ TEST_F(LoaderRegressionTest, PcdThatHoldsWhatItPromisesStillLoads) {
         EXPECT_FLOAT_EQ(w.ground(ix, iy), 0.0f);
       }
   EXPECT_EQ(ground, 4);
+}
+
+// 200 points, one of them 808 km from the rest (fuzz/findings/pcd-timeout-*): a grid of 1.3e8 cells (1 GB) filled
+// for 6 s. The extent is refused before the world is allocated, naming max_cells.
+TEST_F(LoaderRegressionTest, PcdWithAStrayFarPointIsRefusedByItsExtent) {
+  const std::string path = write("stray.pcd",
+                                 "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\n"
+                                 "POINTS 3\nDATA ascii\n0.5 0.5 0\n1.5 0.5 0\n0.5 30000000 0\n");
+  Options options(path);
+  options.set("resolution", "1");
+  EXPECT_EQ(errorOf([&] { loadPcdWorld(path, options); }),
+            path + ": the data spans 2 x 30000000 m: 60000000 cells of 1 m, more than max_cells (50000000); a stray "
+                   "point far from the rest? Use a coarser resolution or ?max_cells=N");
+  // The limit is an option: four cells are too many for max_cells=3, and a bad value is refused by name.
+  const std::string fine = write("fine4.pcd",
+                                 "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 2\n"
+                                 "POINTS 4\nDATA ascii\n0.5 0.5 0\n1.5 0.5 0\n0.5 1.5 0\n1.5 1.5 0\n");
+  Options small(fine);
+  small.set("resolution", "1");
+  EXPECT_EQ(loadPcdWorld(fine, small).sizeX(), 2);
+  small.set("max_cells", "3");
+  EXPECT_NE(errorOf([&] { loadPcdWorld(fine, small); }).find("4 cells of 1 m, more than max_cells (3)"), std::string::npos);
+  small.set("max_cells", "0");
+  EXPECT_EQ(errorOf([&] { loadPcdWorld(fine, small); }), fine + ": option 'max_cells' must be a number of cells >= 1, got 0");
 }
 
 // A 77-byte PNG whose header says 30000 x 30000 RGBA at 16 bit: OpenCV allocated 7.2 GB for it before decoding.
