@@ -1,4 +1,5 @@
-// PCD point clouds (loadPcdWorld; ascii, binary and binary_compressed bodies) at a coarse 0.5 m resolution, worlds of at most 1e6 cells.
+// PCD point clouds (loadPcdWorld; ascii, binary and binary_compressed bodies) at a coarse 0.5 m resolution,
+// worlds of at most 1e6 cells.
 #include "FuzzSupport.h"
 #include "hitmap/world/WorldLoader.h"
 

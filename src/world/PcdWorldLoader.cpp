@@ -53,15 +53,16 @@ void checkBodySize(const std::string& path, const pcl::PCLPointCloud2& header, i
     const std::uintmax_t need = data_idx + points * header.point_step;
     if (file_size < need)
       throw Error(fileError(path, "truncated binary PCD: header promises " + std::to_string(points) + " points (" +
-                                      std::to_string(need) + " bytes) but the file has " +
-                                      std::to_string(file_size) + " bytes"));
+                                      std::to_string(need) + " bytes) but the file has " + std::to_string(file_size) +
+                                      " bytes"));
   } else if (data_type == 2) {
     std::ifstream in(path, std::ios::binary);
     in.seekg(data_idx);
     std::uint32_t sizes[2] = {0, 0};  // compressed, uncompressed
     in.read(reinterpret_cast<char*>(sizes), sizeof(sizes));
     if (!in || file_size < data_idx + sizeof(sizes) + sizes[0])
-      throw Error(fileError(path, "truncated binary_compressed PCD: the compressed body is shorter than its header says"));
+      throw Error(
+          fileError(path, "truncated binary_compressed PCD: the compressed body is shorter than its header says"));
   }
 }
 
@@ -73,8 +74,8 @@ void checkBodySize(const std::string& path, const pcl::PCLPointCloud2& header, i
 // `istream >> int`, which turns a word like 1333...3 into INT_MAX, and then allocates for it (fuzzing found a
 // 36-point file asking for 154 GB). Other headers it cannot make sense of are left to PCL, which refuses them.
 constexpr std::uint64_t kMaxHeaderNumber = 2147483647;  // PCL's int
-constexpr std::uint64_t kMaxFieldCount = 1u << 24;       // values of one field in a point
-constexpr std::uint64_t kMaxFieldBytes = 8;              // a double
+constexpr std::uint64_t kMaxFieldCount = 1u << 24;      // values of one field in a point
+constexpr std::uint64_t kMaxFieldBytes = 8;             // a double
 
 void checkPromisedSize(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -95,7 +96,8 @@ void checkPromisedSize(const std::string& path) {
       if (word.empty() || word.size() > 19 || word.find_first_not_of("0123456789") != std::string::npos)
         throw Error(fileError(path, "header line " + key + ": '" + shown + "' is not a whole number"));
       const std::uint64_t v = std::stoull(word);
-      if (v > max) throw Error(fileError(path, "header line " + key + ": " + word + " is more than " + std::to_string(max)));
+      if (v > max)
+        throw Error(fileError(path, "header line " + key + ": " + word + " is more than " + std::to_string(max)));
       return v;
     };
     // PCL matches the start of the first word ("SIZEUNT 1 1 1" is a SIZE line, "DATAscii" a DATA line): so do we.
@@ -118,7 +120,9 @@ void checkPromisedSize(const std::string& path) {
       (is("WIDTH") ? width : is("HEIGHT") ? height : points) = wholeNumber(word, kMaxHeaderNumber);
     } else if (is("DATA")) {
       words >> word;  // PCL: binary_compressed, binary, anything else is ascii
-      data = word.rfind("binary_compressed", 0) == 0 ? "binary_compressed" : word.rfind("binary", 0) == 0 ? "binary" : "ascii";
+      data = word.rfind("binary_compressed", 0) == 0 ? "binary_compressed"
+             : word.rfind("binary", 0) == 0          ? "binary"
+                                                     : "ascii";
       header_bytes = read_bytes;
     } else {
       break;
@@ -175,8 +179,8 @@ void checkPromisedSize(const std::string& path) {
 // must hold width x height points.
 void checkParsedLayout(const std::string& path, const pcl::PCLPointCloud2& header) {
   for (const pcl::PCLPointField& f : header.fields) {
-    const std::uint64_t end = static_cast<std::uint64_t>(f.offset) +
-                              static_cast<std::uint64_t>(pcl::getFieldSize(f.datatype)) * f.count;
+    const std::uint64_t end =
+        static_cast<std::uint64_t>(f.offset) + static_cast<std::uint64_t>(pcl::getFieldSize(f.datatype)) * f.count;
     if (end > header.point_step)
       throw Error(fileError(path, "not a readable PCD file (field " + f.name + " ends at byte " + std::to_string(end) +
                                       " of a " + std::to_string(header.point_step) + "-byte point)"));
@@ -189,7 +193,8 @@ void checkParsedLayout(const std::string& path, const pcl::PCLPointCloud2& heade
     throw Error(fileError(path, "not a readable PCD file (WIDTH x HEIGHT = " +
                                     std::to_string(static_cast<std::uint64_t>(header.width) * header.height) +
                                     " points, but POINTS makes room for " +
-                                    std::to_string(header.point_step ? header.data.size() / header.point_step : 0) + ")"));
+                                    std::to_string(header.point_step ? header.data.size() / header.point_step : 0) +
+                                    ")"));
 }
 
 }  // namespace
@@ -200,7 +205,8 @@ World loadPcdWorld(const std::string& path, const Options& options) {
   const bool drop_origin = options.getBool("drop_origin", true);
 
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw Error(fileError(path, "cannot open point cloud: no such file"));
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw Error(fileError(path, "cannot open point cloud: no such file"));
 
   pcl::PointCloud<pcl::PointXYZ> cloud;
   {
@@ -242,9 +248,9 @@ World loadPcdWorld(const std::string& path, const Options& options) {
     if (!builder.addPoint(p.x, p.y, p.z)) ++non_finite;
   }
   if (builder.empty())
-    throw Error(fileError(path, "point cloud has no usable points (" + std::to_string(cloud.size()) + " points: " +
-                                    std::to_string(non_finite) + " NaN/inf, " + std::to_string(at_origin) +
-                                    " at (0, 0, 0))"));
+    throw Error(fileError(path, "point cloud has no usable points (" + std::to_string(cloud.size()) +
+                                    " points: " + std::to_string(non_finite) + " NaN/inf, " +
+                                    std::to_string(at_origin) + " at (0, 0, 0))"));
 
   World world = builder.build(std::filesystem::path(path).stem().string(), path);
   if (non_finite > 0)

@@ -15,6 +15,12 @@ namespace {
 class LoaderRegressionTest : public ::testing::Test {
  protected:
   std::string write(const std::string& name, const std::string& text) const { return scratch_.write(name, text); }
+  // 2 x 2 points on the floor, 1 m apart: at resolution 1, four ground cells at z = 0.
+  std::string floorCloud(const std::string& name) const {
+    return write(name,
+                 "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 2\n"
+                 "POINTS 4\nDATA ascii\n0.5 0.5 0\n1.5 0.5 0\n0.5 1.5 0\n1.5 1.5 0\n");
+  }
   test::ScratchDir scratch_;
 };
 
@@ -36,8 +42,8 @@ TEST_F(LoaderRegressionTest, MovingAiShortRowIsRefusedWithItsLine) {
   const World w = loadMovingAiWorld(good, Options(good));
   EXPECT_EQ(w.sizeX(), 3);
   EXPECT_EQ(w.sizeY(), 2);
-  EXPECT_TRUE(w.isBlocked(2, 1));   // '@' in the first (north) row
-  EXPECT_TRUE(w.isBlocked(0, 0));   // 'T'
+  EXPECT_TRUE(w.isBlocked(2, 1));  // '@' in the first (north) row
+  EXPECT_TRUE(w.isBlocked(0, 0));  // 'T'
   EXPECT_FALSE(w.isBlocked(1, 0));
 }
 
@@ -48,21 +54,25 @@ TEST_F(LoaderRegressionTest, PcdAsciiHeaderPromisingMorePointsThanTheBodyIsRefus
                                  "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 200000000\n"
                                  "HEIGHT 1\nPOINTS 200000000\nDATA ascii\n1 2 3\n");
   const std::string what = errorOf([&] { loadPcdWorld(path, Options(path)); });
-  EXPECT_EQ(what, path + ": header promises 200000000 points of 12 bytes, more than the 6 bytes of ascii data after "
-                         "the header can hold");
+  EXPECT_EQ(what, path +
+                      ": header promises 200000000 points of 12 bytes, more than the 6 bytes of ascii data after "
+                      "the header can hold");
 }
 
 TEST_F(LoaderRegressionTest, PcdBinaryAndCompressedHeadersPromisingTooMuchAreRefused) {
-  const std::string header = "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 100000\nHEIGHT 1000\n"
-                             "POINTS 100000000\n";
+  const std::string header =
+      "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 100000\nHEIGHT 1000\n"
+      "POINTS 100000000\n";
   const std::string binary = write("huge_binary.pcd", header + "DATA binary\n" + std::string(24, '\0'));
   EXPECT_EQ(errorOf([&] { loadPcdWorld(binary, Options(binary)); }),
-            binary + ": truncated binary PCD: header promises 100000000 points (1200000112 bytes) but the file has "
-                     "136 bytes");
+            binary +
+                ": truncated binary PCD: header promises 100000000 points (1200000112 bytes) but the file has "
+                "136 bytes");
   const std::string packed = write("huge_packed.pcd", header + "DATA binary_compressed\n" + std::string(16, '\0'));
   EXPECT_EQ(errorOf([&] { loadPcdWorld(packed, Options(packed)); }),
-            packed + ": header promises 100000000 points of 12 bytes, more than the 16 bytes of binary_compressed "
-                     "data after the header can hold");
+            packed +
+                ": header promises 100000000 points of 12 bytes, more than the 16 bytes of binary_compressed "
+                "data after the header can hold");
 }
 
 // COUNT 1333...3 (94 digits; fuzz/findings/pcd-crash-2ba5...): PCL reads it with istream >> int as INT_MAX and
@@ -76,7 +86,8 @@ TEST_F(LoaderRegressionTest, PcdHeaderNumbersPclWouldMisreadAreRefused) {
   EXPECT_EQ(errorOf([&] { loadPcdWorld(huge, Options(huge)); }),
             huge + ": header line COUNT: '333333333333333333333...' is not a whole number");
   const std::string big = pcd("big_count.pcd", "1 33554432 1", "2");
-  EXPECT_EQ(errorOf([&] { loadPcdWorld(big, Options(big)); }), big + ": header line COUNT: 33554432 is more than 16777216");
+  EXPECT_EQ(errorOf([&] { loadPcdWorld(big, Options(big)); }),
+            big + ": header line COUNT: 33554432 is more than 16777216");
   const std::string negative = pcd("negative_width.pcd", "1 1 1", "-2");
   EXPECT_EQ(errorOf([&] { loadPcdWorld(negative, Options(negative)); }),
             negative + ": header line WIDTH: '-2' is not a whole number");
@@ -89,24 +100,26 @@ TEST_F(LoaderRegressionTest, PcdHeaderNumbersPclWouldMisreadAreRefused) {
 // start of the word), then copies each 1-byte x, y, z 4 bytes wide into PointXYZ, past the end of its buffer
 // (AddressSanitizer: heap-buffer-overflow in pcl::fromPCLPointCloud2).
 TEST_F(LoaderRegressionTest, PcdFieldsWithoutFloatSizeAndTypeAreRefused) {
-  const std::string body = "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n0 0 0\n0 0.3 0\n";
-  const std::string no_type = write("no_type.pcd", "VERSION .7\nFIELDS x y z\nSIZEUNT 1 1 1\n" + body);
-  EXPECT_EQ(errorOf([&] { loadPcdWorld(no_type, Options(no_type)); }),
-            no_type + ": not a readable PCD file (3 FIELDS but 0 TYPE values)");
-  const std::string bytes = write("byte_xyz.pcd", "VERSION .7\nFIELDS x y z\nSIZE 1 1 1\nTYPE F F F\n" + body);
-  EXPECT_EQ(errorOf([&] { loadPcdWorld(bytes, Options(bytes)); }),
-            bytes + ": field x must be a float (TYPE F, SIZE 4, COUNT 1), got TYPE F, SIZE 1, COUNT 1");
-  const std::string doubles = write("double_z.pcd", "VERSION .7\nFIELDS x y z\nSIZE 4 4 8\nTYPE F F F\n" + body);
-  EXPECT_EQ(errorOf([&] { loadPcdWorld(doubles, Options(doubles)); }),
-            doubles + ": field z must be a float (TYPE F, SIZE 4, COUNT 1), got TYPE F, SIZE 8, COUNT 1");
+  // What loading a file of `header` and two points says, after its path ("FILE: ...").
+  auto refusal = [&](const std::string& name, const std::string& header) {
+    const std::string path = write(name, header + "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n0 0 0\n0 0.3 0\n");
+    const std::string what = errorOf([&] { loadPcdWorld(path, Options(path)); });
+    return what.rfind(path, 0) == 0 ? what.substr(path.size()) : what;
+  };
+  EXPECT_EQ(refusal("no_type.pcd", "VERSION .7\nFIELDS x y z\nSIZEUNT 1 1 1\n"),
+            ": not a readable PCD file (3 FIELDS but 0 TYPE values)");
+  EXPECT_EQ(refusal("byte_xyz.pcd", "VERSION .7\nFIELDS x y z\nSIZE 1 1 1\nTYPE F F F\n"),
+            ": field x must be a float (TYPE F, SIZE 4, COUNT 1), got TYPE F, SIZE 1, COUNT 1");
+  EXPECT_EQ(refusal("double_z.pcd", "VERSION .7\nFIELDS x y z\nSIZE 4 4 8\nTYPE F F F\n"),
+            ": field z must be a float (TYPE F, SIZE 4, COUNT 1), got TYPE F, SIZE 8, COUNT 1");
   // A DATA line does not end PCL's header (fuzz/findings/pcd-crash-7aff...: fields defined after a first DATA line):
   // the lines after it count as PCL counts them.
-  const std::string late = write("late_fields.pcd", "VERSION .7\nDATA ascii\nFIELDS x y z\nSIZE 1 1 1\nTYPE F F F\n" + body);
-  EXPECT_EQ(errorOf([&] { loadPcdWorld(late, Options(late)); }),
-            late + ": field x must be a float (TYPE F, SIZE 4, COUNT 1), got TYPE F, SIZE 1, COUNT 1");
+  EXPECT_EQ(refusal("late_fields.pcd", "VERSION .7\nDATA ascii\nFIELDS x y z\nSIZE 1 1 1\nTYPE F F F\n"),
+            ": field x must be a float (TYPE F, SIZE 4, COUNT 1), got TYPE F, SIZE 1, COUNT 1");
   // Other fields may be anything PCL reads: an 8-bit intensity next to float x, y, z loads.
-  const std::string mixed = write("mixed.pcd", "VERSION .7\nFIELDS x y z i\nSIZE 4 4 4 1\nTYPE F F F U\nCOUNT 1 1 1 1\n"
-                                               "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n0.5 0.5 0 7\n1.5 0.5 0 9\n");
+  const std::string mixed = write("mixed.pcd",
+                                  "VERSION .7\nFIELDS x y z i\nSIZE 4 4 4 1\nTYPE F F F U\nCOUNT 1 1 1 1\n"
+                                  "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n0.5 0.5 0 7\n1.5 0.5 0 9\n");
   Options options(mixed);
   options.set("resolution", "1");
   EXPECT_EQ(loadPcdWorld(mixed, options).sizeX(), 2);
@@ -125,10 +138,7 @@ TEST_F(LoaderRegressionTest, PcdWhoseFieldsGrowAfterItsPointsLineIsRefused) {
 }
 
 TEST_F(LoaderRegressionTest, PcdThatHoldsWhatItPromisesStillLoads) {
-  // 2 x 2 points on the floor, 1 m apart, at resolution 1: four ground cells at z = 0.
-  const std::string path = write("fine.pcd",
-                                 "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 2\n"
-                                 "POINTS 4\nDATA ascii\n0.5 0.5 0\n1.5 0.5 0\n0.5 1.5 0\n1.5 1.5 0\n");
+  const std::string path = floorCloud("fine.pcd");
   Options options(path);
   options.set("resolution", "1");
   const World w = loadPcdWorld(path, options);
@@ -151,19 +161,20 @@ TEST_F(LoaderRegressionTest, PcdWithAStrayFarPointIsRefusedByItsExtent) {
   Options options(path);
   options.set("resolution", "1");
   EXPECT_EQ(errorOf([&] { loadPcdWorld(path, options); }),
-            path + ": the data spans 2 x 30000000 m: 60000000 cells of 1 m, more than max_cells (50000000); a stray "
-                   "point far from the rest? Use a coarser resolution or ?max_cells=N");
+            path +
+                ": the data spans 2 x 30000000 m: 60000000 cells of 1 m, more than max_cells (50000000); a stray "
+                "point far from the rest? Use a coarser resolution or ?max_cells=N");
   // The limit is an option: four cells are too many for max_cells=3, and a bad value is refused by name.
-  const std::string fine = write("fine4.pcd",
-                                 "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 2\n"
-                                 "POINTS 4\nDATA ascii\n0.5 0.5 0\n1.5 0.5 0\n0.5 1.5 0\n1.5 1.5 0\n");
+  const std::string fine = floorCloud("fine4.pcd");
   Options small(fine);
   small.set("resolution", "1");
   EXPECT_EQ(loadPcdWorld(fine, small).sizeX(), 2);
   small.set("max_cells", "3");
-  EXPECT_NE(errorOf([&] { loadPcdWorld(fine, small); }).find("4 cells of 1 m, more than max_cells (3)"), std::string::npos);
+  EXPECT_NE(errorOf([&] { loadPcdWorld(fine, small); }).find("4 cells of 1 m, more than max_cells (3)"),
+            std::string::npos);
   small.set("max_cells", "0");
-  EXPECT_EQ(errorOf([&] { loadPcdWorld(fine, small); }), fine + ": option 'max_cells' must be a number of cells >= 1, got 0");
+  EXPECT_EQ(errorOf([&] { loadPcdWorld(fine, small); }),
+            fine + ": option 'max_cells' must be a number of cells >= 1, got 0");
 }
 
 // A 77-byte PNG whose header says 30000 x 30000 RGBA at 16 bit: OpenCV allocated 7.2 GB for it before decoding.
@@ -181,8 +192,10 @@ TEST_F(LoaderRegressionTest, MapServerPngLargerThanThePixelLimitIsRefusedBeforeD
 // The fuzzer's input, minimised: "size 0.08" reads as size 0, so the node check was skipped and OctoMap's reader
 // recursed over the bytes after "data" until the stack overflowed.
 TEST_F(LoaderRegressionTest, OctomapHeaderOfSizeZeroIsRefusedBeforeReadingNodes) {
-  const std::string path = write("empty.bt", std::string("# Octomap OcTree binary file\nid OcTree\nsize 0.08\nres 0.08\n"
-                                                         "data\n\xff\xff\xa0\xa0\x00\xfc", 69));
+  const std::string path =
+      write("empty.bt", std::string("# Octomap OcTree binary file\nid OcTree\nsize 0.08\nres 0.08\n"
+                                    "data\n\xff\xff\xa0\xa0\x00\xfc",
+                                    69));
   EXPECT_EQ(errorOf([&] { loadOctomapWorld(path, Options(path)); }),
             path + ": OctoMap tree is empty (header says size 0)");
 }
