@@ -255,7 +255,9 @@ GrayImage decodePnm(const std::string& bytes, const std::string& image, const st
   const double scale = 255.0 / static_cast<double>(maxval);
   std::vector<long> sample_values;
   if (ascii) {
-    sample_values.reserve(samples);
+    // Each ascii sample takes a digit and a separator: a header of more samples than the file has room for would
+    // otherwise reserve what it claims (fuzzing: 1.1 GB for a 14-byte file); the loop below then says "truncated".
+    sample_values.reserve(std::min(samples, (bytes.size() - std::min(pos, bytes.size()) + 1) / 2));
     long v = 0;
     while (sample_values.size() < samples && readNumber(v)) {
       if (v > maxval)

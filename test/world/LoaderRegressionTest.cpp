@@ -189,6 +189,18 @@ TEST_F(LoaderRegressionTest, MapServerPngLargerThanThePixelLimitIsRefusedBeforeD
             image + ": PNG of 30000 x 30000 pixels is too large (image of " + yaml + ")");
 }
 
+// 14 bytes, "P2 55 2555255 5" (fuzz/findings/mapserver_pgm-oom-...): an ascii PGM of 140 million samples reserved
+// 1.1 GB before reading any (libFuzzer's malloc limit). Refused as truncated, reserving only what the file can hold.
+TEST_F(LoaderRegressionTest, AsciiPgmClaimingMoreSamplesThanItsBytesIsRefusedAsTruncated) {
+  const std::string image = write("tall.pgm", "P255\n2555255\n5");
+  const std::string yaml = write("tall.yaml",
+                                 "image: tall.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\n"
+                                 "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  EXPECT_EQ(errorOf([&] { loadMapServerWorld(yaml, Options(yaml)); }),
+            image + ": truncated PGM: header says 55 x 2555255 (140539025 samples), the file holds 0 (image of " + yaml +
+                ")");
+}
+
 // The fuzzer's input, minimised: "size 0.08" reads as size 0, so the node check was skipped and OctoMap's reader
 // recursed over the bytes after "data" until the stack overflowed.
 TEST_F(LoaderRegressionTest, OctomapHeaderOfSizeZeroIsRefusedBeforeReadingNodes) {
