@@ -257,7 +257,7 @@ GrayImage decodePnm(const std::string& bytes, const std::string& image, const st
   if (ascii) {
     // Each ascii sample takes a digit and a separator: a header of more samples than the file has room for would
     // otherwise reserve what it claims (fuzzing: 1.1 GB for a 14-byte file); the loop below then says "truncated".
-    sample_values.reserve(std::min(samples, (bytes.size() - std::min(pos, bytes.size()) + 1) / 2));
+    sample_values.reserve(std::min(samples, (bytes.size() - pos + 1) / 2));  // pos <= size: readNumber stops there
     long v = 0;
     while (sample_values.size() < samples && readNumber(v)) {
       if (v > maxval)

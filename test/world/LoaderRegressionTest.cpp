@@ -15,6 +15,10 @@ namespace {
 class LoaderRegressionTest : public ::testing::Test {
  protected:
   std::string write(const std::string& name, const std::string& text) const { return scratch_.write(name, text); }
+  // What loading the PCD file `path` with its default options throws.
+  std::string pcdError(const std::string& path) const {
+    return test::errorOf([&] { loadPcdWorld(path, Options(path)); });
+  }
   // 2 x 2 points on the floor, 1 m apart: at resolution 1, four ground cells at z = 0.
   std::string floorCloud(const std::string& name) const {
     return write(name,
@@ -83,17 +87,13 @@ TEST_F(LoaderRegressionTest, PcdHeaderNumbersPclWouldMisreadAreRefused) {
                            "\nHEIGHT 1\nPOINTS 2\nDATA ascii\n0 0 0\n0 0.3 0\n");
   };
   const std::string huge = pcd("huge_count.pcd", "1 " + std::string(94, '3') + " 1", "2");
-  EXPECT_EQ(errorOf([&] { loadPcdWorld(huge, Options(huge)); }),
-            huge + ": header line COUNT: '333333333333333333333...' is not a whole number");
+  EXPECT_EQ(pcdError(huge), huge + ": header line COUNT: '333333333333333333333...' is not a whole number");
   const std::string big = pcd("big_count.pcd", "1 33554432 1", "2");
-  EXPECT_EQ(errorOf([&] { loadPcdWorld(big, Options(big)); }),
-            big + ": header line COUNT: 33554432 is more than 16777216");
+  EXPECT_EQ(pcdError(big), big + ": header line COUNT: 33554432 is more than 16777216");
   const std::string negative = pcd("negative_width.pcd", "1 1 1", "-2");
-  EXPECT_EQ(errorOf([&] { loadPcdWorld(negative, Options(negative)); }),
-            negative + ": header line WIDTH: '-2' is not a whole number");
+  EXPECT_EQ(pcdError(negative), negative + ": header line WIDTH: '-2' is not a whole number");
   const std::string wide = pcd("wide.pcd", "1 1 1", "4294967298");
-  EXPECT_EQ(errorOf([&] { loadPcdWorld(wide, Options(wide)); }),
-            wide + ": header line WIDTH: 4294967298 is more than 2147483647");
+  EXPECT_EQ(pcdError(wide), wide + ": header line WIDTH: 4294967298 is more than 2147483647");
 }
 
 // "SIZEUNT 1 1 1" and no TYPE line (fuzz/findings/pcd-crash-62ac...): PCL takes the line for SIZE (it matches the
@@ -103,7 +103,7 @@ TEST_F(LoaderRegressionTest, PcdFieldsWithoutFloatSizeAndTypeAreRefused) {
   // What loading a file of `header` and two points says, after its path ("FILE: ...").
   auto refusal = [&](const std::string& name, const std::string& header) {
     const std::string path = write(name, header + "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n0 0 0\n0 0.3 0\n");
-    const std::string what = errorOf([&] { loadPcdWorld(path, Options(path)); });
+    const std::string what = pcdError(path);
     return what.rfind(path, 0) == 0 ? what.substr(path.size()) : what;
   };
   EXPECT_EQ(refusal("no_type.pcd", "VERSION .7\nFIELDS x y z\nSIZEUNT 1 1 1\n"),
@@ -133,7 +133,7 @@ TEST_F(LoaderRegressionTest, PcdWhoseFieldsGrowAfterItsPointsLineIsRefused) {
                                  "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\n"
                                  "POINTS 2\nFIELDS x y z i\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nDATA ascii\n"
                                  "0 0 0 1\n0 0.3 0 1\n");
-  EXPECT_EQ(errorOf([&] { loadPcdWorld(path, Options(path)); }),
+  EXPECT_EQ(pcdError(path),
             path + ": not a readable PCD file (WIDTH x HEIGHT = 2 points, but POINTS makes room for 1)");
 }
 
@@ -197,8 +197,8 @@ TEST_F(LoaderRegressionTest, AsciiPgmClaimingMoreSamplesThanItsBytesIsRefusedAsT
                                  "image: tall.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\n"
                                  "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
   EXPECT_EQ(errorOf([&] { loadMapServerWorld(yaml, Options(yaml)); }),
-            image + ": truncated PGM: header says 55 x 2555255 (140539025 samples), the file holds 0 (image of " + yaml +
-                ")");
+            image + ": truncated PGM: header says 55 x 2555255 (140539025 samples), the file holds 0 (image of " +
+                yaml + ")");
 }
 
 // The fuzzer's input, minimised: "size 0.08" reads as size 0, so the node check was skipped and OctoMap's reader
