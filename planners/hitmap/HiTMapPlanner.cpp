@@ -45,6 +45,10 @@ HiTMapPlanner::HiTMapPlanner(const Params& p)
     throw Error("HiTMapPlanner: goal_radius_m and start_radius_m must be > 0");
   if (p.blocked_frames < 1 || p.stall_frames < 1)
     throw Error("HiTMapPlanner: blocked_frames and stall_frames must be >= 1");
+  if (p.avoid_frames < 0) throw Error("HiTMapPlanner: avoid_frames must be >= 0");
+  if (!(p.avoid_ahead_m >= 0.0) || !std::isfinite(p.avoid_ahead_m) || !(p.avoid_radius_m >= 0.0) ||
+      !std::isfinite(p.avoid_radius_m))
+    throw Error("HiTMapPlanner: avoid_ahead_m and avoid_radius_m must be finite and >= 0");
   if (p.hold_frames < 0 || p.look_frames < 0) throw Error("HiTMapPlanner: hold_frames and look_frames must be >= 0");
   if (!(p.give_up_radius_m >= 0.0) || !std::isfinite(p.give_up_radius_m))
     throw Error("HiTMapPlanner: give_up_radius_m must be finite and >= 0");
@@ -65,6 +69,10 @@ void bindParams(io::ParamTable& t, const std::string& prefix, HiTMapPlanner::Par
   HITMAP_PARAM(t, prefix, p, arrive_radius_m, "the chosen frontier is given up once the robot is this near it");
   HITMAP_PARAM(t, prefix, p, look_frames, "frames the robot turns to look when its path is cut at hidden cells beside it");
   HITMAP_PARAM(t, prefix, p, stall_frames, "... or once the robot stayed within 0.3 m this many frames driving to it");
+  HITMAP_PARAM(t, prefix, p, avoid_frames,
+               "frames the next avoid_ahead_m of a path the robot stalled on stay out of the searches (0: off)");
+  HITMAP_PARAM(t, prefix, p, avoid_ahead_m, "how far along the stalled path nodes are avoided");
+  HITMAP_PARAM(t, prefix, p, avoid_radius_m, "nodes this near an avoided waypoint are avoided (every submap's)");
   HITMAP_PARAM(t, prefix, p, hold_frames, "frames the last path is kept when its frontier drops out of the graph");
   t.addChoice(io::ParamTable::join(prefix, "goal_distance"), &p.goal_distance, {"euclidean", "known_walls"},
               "dist(frontier, goal): straight line (paper) or around the walls seen so far");
@@ -74,6 +82,12 @@ void bindParams(io::ParamTable& t, const std::string& prefix, HiTMapPlanner::Par
 }
 
 Plan HiTMapPlanner::step(const PlannerInput& in) {
+  Plan plan = decide(in);
+  last_plan_ = plan.waypoints_O;  // what the controller's next feedback, and the robot's motion, are about
+  return plan;
+}
+
+Plan HiTMapPlanner::decide(const PlannerInput& in) {
   Plan plan;
   plan.mode = "none";
   if (in.map == nullptr) throw Error("HiTMapPlanner: no map");
@@ -118,12 +132,27 @@ Plan HiTMapPlanner::step(const PlannerInput& in) {
     backtrace_watch_.reset(robot);
   }
   backtracing_ = false;
+  // Whatever the mode, a robot that stays within 0.3 m for stall_frames frames while following a path leaves the
+  // path's next avoid_ahead_m out of the searches for avoid_frames frames (AvoidedPlaces).
+  avoided_.expire(in.frame);
+  if (last_plan_.empty()) {
+    progress_watch_.reset(robot);
+  } else if (params_.avoid_frames > 0 && progress_watch_.stalled(robot, kStallRadiusM, params_.stall_frames)) {
+    avoided_.addPath(in.frame, remainingPath(last_plan_, robot), params_.avoid_ahead_m, params_.start_radius_m,
+                     params_.avoid_radius_m, params_.avoid_frames);
+    progress_watch_.reset(robot);
+  }
   auto givenUp = [&](const Vec2& f) {
     for (const Vec2& g : given_up_)
       if ((g - f).norm() <= params_.give_up_radius_m) return true;
     return false;
   };
 
+  // The submap the last frame's route continues into must be merged: where many laps' submaps neighbour the
+  // current one, the cap leaves it out, and the robot reaches the route's exit to find the route no further on
+  // (the soak's stall).
+  in.map->setPinnedSubmaps(std::move(route_submaps_));
+  route_submaps_.clear();
   const topology::LocalArea& area = in.map->localArea();
   const auto& nodes = area.nodes();
 
@@ -145,24 +174,35 @@ Plan HiTMapPlanner::step(const PlannerInput& in) {
   const double step_out_m = (from - robot).norm();
   // A node whose segment crosses hidden cells (free only on the optimistic mask) costs hidden_start_penalty_m more:
   // the controller checks paths on the cautious mask and cuts such a one at the robot, which then stops there.
+  // No node within start_radius_m (a robot that cut a corner of the real profile's 0.8 m lattice, the node beside
+  // it behind the corner's margin): those within twice that.
   std::vector<topology::LocalArea::Start> starts;
-  for (std::size_t n = 0; n < nodes.size(); ++n) {
-    const double d = step_out_m + (nodes[n].position_O - from).norm();
-    if (d > params_.start_radius_m + step_out_m || !map::segmentIsFree(occupancy, from, nodes[n].position_O, /*optimistic=*/true))
-      continue;
-    const bool hidden = !map::segmentIsFree(occupancy, from, nodes[n].position_O, map::FreeMask::Cautious);
-    starts.push_back({static_cast<std::uint32_t>(n), d + (hidden ? params_.hidden_start_penalty_m : 0.0)});
+  for (const double radius : {params_.start_radius_m, 2.0 * params_.start_radius_m}) {
+    for (std::size_t n = 0; n < nodes.size(); ++n) {
+      const double d = step_out_m + (nodes[n].position_O - from).norm();
+      if (d > radius + step_out_m || !map::segmentIsFree(occupancy, from, nodes[n].position_O, /*optimistic=*/true))
+        continue;
+      const bool hidden = !map::segmentIsFree(occupancy, from, nodes[n].position_O, map::FreeMask::Cautious);
+      starts.push_back({static_cast<std::uint32_t>(n), d + (hidden ? params_.hidden_start_penalty_m : 0.0)});
+    }
+    if (!starts.empty()) break;
   }
   if (starts.empty()) return plan;
+  // The avoided places, except the start nodes (the robot is there already).
+  const std::vector<std::uint8_t>* avoid = nullptr;
+  if (!avoided_.empty() && avoided_.mask(nodes, params_.avoid_radius_m, avoid_mask_)) {
+    for (const auto& s : starts) avoid_mask_[s.node] = 0;
+    avoid = &avoid_mask_;
+  }
   // One search over the local area gives every node's cost from the robot (what it reaches, where the route
   // beyond starts); the path to the one chosen is an A* of its own (its ties broken towards the target).
-  area.costsFrom(starts, cost_);
+  area.costsFrom(starts, cost_, avoid);
   auto reached = [&](std::size_t n) { return std::isfinite(cost_[n]); };
   std::vector<std::uint8_t> is_start(nodes.size(), 0);
   for (const auto& s : starts) is_start[s.node] = 1;
 
   auto pathTo = [&](std::uint32_t target) {
-    const auto ids = area.shortestPath(starts, target);
+    const auto ids = area.shortestPath(starts, target, nullptr, avoid);
     std::vector<Vec2> w;
     w.reserve(ids.size() + 2);
     w.push_back(robot);
@@ -176,7 +216,9 @@ Plan HiTMapPlanner::step(const PlannerInput& in) {
   auto routeTo = [&](const FarTarget& t) {
     std::uint32_t exit = 0;
     Vec2 across = Vec2::Zero();
-    if (!routeExit(*in.map, area, t, exit, across)) return std::vector<Vec2>();
+    int across_submap = -1;
+    if (!routeExit(*in.map, area, t, exit, across, across_submap)) return std::vector<Vec2>();
+    route_submaps_.assign(1, across_submap);
     std::vector<Vec2> w = pathTo(exit);
     w.push_back(across);
     return w;
@@ -339,7 +381,7 @@ std::vector<HiTMapPlanner::FarTarget> HiTMapPlanner::farFrontiers(const HiTMap& 
 }
 
 bool HiTMapPlanner::routeExit(const HiTMap& map, const topology::LocalArea& area, const FarTarget& target,
-                              std::uint32_t& exit, Vec2& across_O) const {
+                              std::uint32_t& exit, Vec2& across_O, int& across_submap) const {
   const topology::ComponentGraph& graph = map.components();
   const topology::Topology& topology = map.topology();
   // The route, target back to a start; `next` is the first component on it outside the local area, `inside` the
@@ -371,6 +413,7 @@ bool HiTMapPlanner::routeExit(const HiTMap& map, const topology::LocalArea& area
         best = total;
         exit = static_cast<std::uint32_t>(n);
         across_O = p_next;
+        across_submap = s_next;
       }
     }
   }

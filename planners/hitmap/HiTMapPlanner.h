@@ -10,6 +10,7 @@
 #include "hitmap/io/ParamTable.h"
 #include "hitmap/planners/ExplorationPlanner.h"
 #include "hitmap/planners/common/MotionWatch.h"
+#include "hitmap/planners/hitmap/AvoidedPlaces.h"
 #include "hitmap/planners/hitmap/ObstacleMemory.h"
 
 namespace hitmap::planners {
@@ -30,7 +31,8 @@ namespace hitmap::planners {
 // the number of components, never by the explored area's vertices. The paper does not say what becomes of a
 // frontier the robot cannot clear; here it is given up (Params: arrived, blocked, stalled, or cut at hidden space),
 // and a frontier that drops out of the graph for a few frames is still driven to (hold_frames). Without these the
-// robot shuttles between frontiers in the bug trap and at the rooms' doors (issue 5 notes).
+// robot shuttles between frontiers in the bug trap and at the rooms' doors (issue 5 notes). Whatever the mode, a
+// path the robot stalls on leaves its next metre out of the searches for a while (Params::avoid_frames).
 // dist(F, goal) is the paper's Euclidean distance (goal_distance = "euclidean") or, with "known_walls", the length
 // of the shortest path from the goal to F around the walls seen so far, unknown space counting as free
 // (ObstacleMemory: a coarse grid of seen obstacles in the odometry frame; issue 5). Where no such path exists
@@ -51,7 +53,7 @@ class HiTMapPlanner : public ExplorationPlanner {
     // W_d = W_r = 1 the first two terms estimate the whole way to the goal through F (README: "The bug trap").
     double w_r = 0.0;
     double goal_radius_m = 0.45;   // a node this close to the goal makes it known (about one lattice diagonal)
-    double start_radius_m = 0.6;   // how far the robot's node may be
+    double start_radius_m = 0.6;   // how far the robot's node may be (twice that when no node is this near)
     // A start node whose straight segment from the robot is free only on the optimistic mask (it crosses cells the
     // cautious mask hides) costs this much more: the controller would cut that path at the robot.
     double hidden_start_penalty_m = 1.0;
@@ -72,6 +74,16 @@ class HiTMapPlanner : public ExplorationPlanner {
     // The chosen frontier is also given up when the robot stays within 0.3 m of one spot for stall_frames frames
     // while exploring; a backtrace that stalls so pauses for stall_frames frames (the robot explores meanwhile) (the controller turning back and forth at a door jamb, Following and Blocked by turns).
     int stall_frames = 20;
+    // Whatever the plan, a robot that stays within 0.3 m of one spot for stall_frames frames while following it
+    // leaves the plan's next avoid_ahead_m (its waypoints, and every local-area node within avoid_radius_m of
+    // them) out of the searches for avoid_frames frames (0: never), so that the next path goes round: stalls
+    // the rules above do not name - a corner the controller turns Blocked and Following by turns, hidden cells
+    // nearer than the camera sees, an old lap's vertex off the current map, a route's exit into a submap left
+    // out of the local area - would otherwise get the same path frame after frame (the soak's stalls). The
+    // places are ignored in a frame where they hold every start node.
+    int avoid_frames = 100;
+    double avoid_ahead_m = 1.0;
+    double avoid_radius_m = 0.2;
     // When the chosen frontier drops out of the reachable graph, the last path is kept for up to hold_frames frames
     // (the controller still checks every arc on the local map).
     int hold_frames = 10;
@@ -93,6 +105,10 @@ class HiTMapPlanner : public ExplorationPlanner {
     blocked_ = 0;
     watch_ = MotionWatch();
     last_path_.clear();
+    route_submaps_.clear();
+    last_plan_.clear();
+    progress_watch_ = MotionWatch();
+    avoided_.clear();
     held_ = 0;
     backtrace_watch_ = MotionWatch();
     backtracing_ = false;
@@ -105,8 +121,10 @@ class HiTMapPlanner : public ExplorationPlanner {
   PlannerTimes lastTimes() const override { return times_; }
   const std::vector<Vec2>& givenUp() const { return given_up_; }
   const ObstacleMemory& knownWalls() const { return walls_; }
+  const AvoidedPlaces& avoided() const { return avoided_; }
 
  private:
+  Plan decide(const PlannerInput& input);  // step() less remembering the plan it returns
   struct Candidate {
     Vec2 position_O = Vec2::Zero();
     std::uint32_t node = 0;  // in the local area, or LocalArea::kNoNode for a far one
@@ -122,9 +140,10 @@ class HiTMapPlanner : public ExplorationPlanner {
   std::optional<FarTarget> farGoal(const HiTMap& map, const topology::LocalArea& area, const Vec2& goal_O) const;
   // The frontier vertices of component c not cleared.
   std::vector<FarTarget> farFrontiers(const HiTMap& map, std::uint32_t c) const;
-  // The local-area node the route to target leaves by, and the vertex across its edge (false: no way).
+  // The local-area node the route to target leaves by, the vertex across its edge and that vertex's submap (false:
+  // no way).
   bool routeExit(const HiTMap& map, const topology::LocalArea& area, const FarTarget& target, std::uint32_t& exit,
-                 Vec2& across_O) const;
+                 Vec2& across_O, int& across_submap) const;
 
   Params params_;
   std::optional<Vec2> last_frontier_;
@@ -149,6 +168,11 @@ class HiTMapPlanner : public ExplorationPlanner {
   std::vector<Vec2> centroids_O_;
   std::vector<Candidate> candidates_;
   std::vector<std::pair<double, std::uint32_t>> far_order_;  // (utility bound, component)
+  std::vector<Vec2> last_plan_;     // the plan returned last, whatever its mode
+  MotionWatch progress_watch_;      // stalls on any plan (avoid_frames)
+  AvoidedPlaces avoided_;
+  std::vector<std::uint8_t> avoid_mask_;  // per local-area node: in an avoided place
+  std::vector<int> route_submaps_;  // the submap the last route beyond the local area continues into (pinned)
   std::vector<Vec2> candidate_points_;
   std::vector<double> goal_distances_;
 };

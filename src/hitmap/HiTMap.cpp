@@ -77,7 +77,7 @@ const HiTMapFrame& HiTMap::update(const pcl::PointCloud<pcl::PointXYZ>& cloud_S,
 }
 
 const topology::LocalArea& HiTMap::localArea() {
-  local_area_.build(topology_, roadmap_, &occupancy_, &components_);
+  local_area_.build(topology_, roadmap_, &occupancy_, &components_, pinned_submaps_);
   components_.pruneFrontiers(topology_, local_area_.submaps());
   return local_area_;
 }

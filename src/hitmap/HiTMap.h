@@ -8,6 +8,7 @@
 #include <optional>
 #include <set>
 #include <utility>
+#include <vector>
 
 #include "hitmap/common/Pose2.h"
 #include "hitmap/hitmap/LocalMapper.h"
@@ -97,6 +98,10 @@ class HiTMap {
 
   // Builds and returns the planning graph (live roadmap + current submap + neighbours + submaps in the window).
   const topology::LocalArea& localArea();
+  // Submaps every localArea() must merge until set again (LocalArea::build's pinned): a planner whose route leads
+  // beyond the local area pins the submap the route continues into.
+  void setPinnedSubmaps(std::vector<int> ids) { pinned_submaps_ = std::move(ids); }
+  const std::vector<int>& pinnedSubmaps() const { return pinned_submaps_; }
 
   HiTMapMemory memory() const;
 
@@ -107,6 +112,7 @@ class HiTMap {
   roadmap::GridEdgeValidator edge_validator_;
   roadmap::Roadmap roadmap_;
   topology::Topology topology_;
+  std::vector<int> pinned_submaps_;
   topology::ComponentGraph components_;
   topology::LocalArea local_area_;
   topology::LoopValidator loop_validator_;

@@ -17,7 +17,7 @@ LocalArea::LocalArea(const Params& params) : params_(params) {
 }
 
 void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const map::OccupancyGrid* map,
-                      const ComponentGraph* components) {
+                      const ComponentGraph* components, const std::vector<int>& pinned) {
   nodes_.clear();
   edges_.clear();
   submaps_.clear();
@@ -56,6 +56,20 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
         submaps_.push_back(comp.submap);
       }
     }
+  }
+
+  // Pinned submaps the rules above left out: in the room the cap leaves, else over the last ones chosen.
+  std::size_t replace = submaps_.size();
+  for (int id : pinned) {
+    if (id < 0 || id >= static_cast<int>(merged_.size()) || merged_[id]) continue;
+    if (submaps_.size() < cap) {
+      submaps_.push_back(id);
+    } else {
+      if (replace <= 1) break;  // only the current one left
+      merged_[submaps_[--replace]] = 0;
+      submaps_[replace] = id;
+    }
+    merged_[id] = 1;
   }
 
   // Live vertices first, then each merged submap's vertices in one block.
@@ -224,9 +238,10 @@ std::vector<std::uint32_t> LocalArea::shortestPath(std::uint32_t start, std::uin
 }
 
 std::vector<std::uint32_t> LocalArea::shortestPath(const std::vector<Start>& starts, std::uint32_t goal,
-                                                   double* length_m) const {
+                                                   double* length_m, const std::vector<std::uint8_t>* avoid) const {
   std::vector<std::uint32_t> path;
   if (goal >= nodes_.size()) return path;
+  auto avoided = [avoid](std::uint32_t v) { return avoid != nullptr && v < avoid->size() && (*avoid)[v] != 0; };
   const std::size_t n = nodes_.size();
   std::vector<double> g(n, std::numeric_limits<double>::infinity());
   std::vector<std::uint32_t> parent(n, std::numeric_limits<std::uint32_t>::max());
@@ -236,7 +251,7 @@ std::vector<std::uint32_t> LocalArea::shortestPath(const std::vector<Start>& sta
   auto h = [&](std::uint32_t v) { return (nodes_[v].position_O - nodes_[goal].position_O).norm(); };
   constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   for (const Start& s : starts)
-    if (s.node < n && s.cost_m < g[s.node]) {
+    if (s.node < n && s.cost_m < g[s.node] && !avoided(s.node)) {
       g[s.node] = s.cost_m;
       open.push({s.cost_m + h(s.node), s.node});
     }
@@ -250,7 +265,7 @@ std::vector<std::uint32_t> LocalArea::shortestPath(const std::vector<Start>& sta
       const LocalAreaEdge& edge = edges_[*e];
       const std::uint32_t w = edge.a == v ? edge.b : edge.a;
       const double cost = g[v] + edge.length_m;
-      if (cost < g[w]) {
+      if (cost < g[w] && !avoided(w)) {
         g[w] = cost;
         parent[w] = v;
         open.push({cost + h(w), w});
@@ -275,15 +290,19 @@ bool LocalArea::hasSubmap(int id) const {
   return id >= 0 && static_cast<std::size_t>(id) < merged_.size() && merged_[id] != 0;
 }
 
-void LocalArea::costsFrom(const std::vector<Start>& starts, std::vector<double>& cost) const {
+void LocalArea::costsFrom(const std::vector<Start>& starts, std::vector<double>& cost,
+                          const std::vector<std::uint8_t>* avoid) const {
+  auto avoided = [avoid](std::uint32_t v) { return avoid != nullptr && v < avoid->size() && (*avoid)[v] != 0; };
   std::vector<std::pair<std::uint32_t, double>> from;
-  for (const Start& s : starts) from.emplace_back(s.node, s.cost_m);
+  for (const Start& s : starts)
+    if (!avoided(s.node)) from.emplace_back(s.node, s.cost_m);
   dijkstra(
       nodes_.size(), from,
       [&](std::uint32_t v, const auto& relax) {
         for (const std::uint32_t* e = incidentBegin(v); e != incidentEnd(v); ++e) {
           const LocalAreaEdge& edge = edges_[*e];
-          relax(edge.a == v ? edge.b : edge.a, edge.length_m);
+          const std::uint32_t w = edge.a == v ? edge.b : edge.a;
+          if (!avoided(w)) relax(w, edge.length_m);
         }
       },
       cost);

@@ -60,8 +60,9 @@ class LocalArea {
     // frontiers, and their roadmap joins the live one (the whole explored area is never merged).
     bool window_submaps = true;
     // At most this many submaps in all (0: no limit): the current one, its neighbours by hop count, newest first,
-    // then the window's, newest first. A place driven past on every lap of a patrol lies in a submap of every lap,
-    // and each lap's loop closure makes it a neighbour: without a cap the local area grows with the laps. The
+    // then the window's, newest first (pinned ones, see build(), in the last places). A place driven past on every
+    // lap of a patrol lies in a submap of every lap, and each lap's loop closure makes it a neighbour: without a
+    // cap the local area grows with the laps. The
     // newest hold what the robot last saw there; the older ones were merged, and their frontiers cleared, on the
     // laps before, and the component graph still routes through them.
     int max_submaps = 12;
@@ -71,8 +72,12 @@ class LocalArea {
 
   // map: the current local occupancy (for clearing frontiers and the window); may be nullptr. components: the
   // frozen submaps' extents, for window_submaps; may be nullptr (topological neighbours only).
+  // pinned: submaps that must be merged (a planner's route beyond the local area continues into them): one left
+  // out by the cap takes the place of the last submap chosen (never the current one); unknown ids are ignored.
+  // Where the cap leaves room they are merged whether chosen or not, after the others, so pinning changes
+  // nothing where the rules above merge them anyway.
   void build(Topology& topology, const roadmap::Roadmap& live, const map::OccupancyGrid* map,
-             const ComponentGraph* components = nullptr);
+             const ComponentGraph* components = nullptr, const std::vector<int>& pinned = {});
 
   const std::vector<LocalAreaNode>& nodes() const { return nodes_; }
   const std::vector<LocalAreaEdge>& edges() const { return edges_; }
@@ -95,13 +100,16 @@ class LocalArea {
     std::uint32_t node = 0;
     double cost_m = 0.0;
   };
+  // avoid (when given, one flag per node): nodes the searches do not enter, starts included.
   std::vector<std::uint32_t> shortestPath(const std::vector<Start>& starts, std::uint32_t goal,
-                                          double* length_m = nullptr) const;
+                                          double* length_m = nullptr,
+                                          const std::vector<std::uint8_t>* avoid = nullptr) const;
   // Nodes reachable from start (from any of starts).
   std::vector<std::uint8_t> reachableFrom(std::uint32_t start) const;
   std::vector<std::uint8_t> reachableFrom(const std::vector<Start>& starts) const;
   // Dijkstra from starts to every node: the cost of the cheapest path (infinity where unreachable).
-  void costsFrom(const std::vector<Start>& starts, std::vector<double>& cost) const;
+  void costsFrom(const std::vector<Start>& starts, std::vector<double>& cost,
+                 const std::vector<std::uint8_t>* avoid = nullptr) const;
   static constexpr std::uint32_t kNoNode = 0xffffffffu;  // "no node of this graph" (a target beyond it)
 
   std::size_t memoryBytes() const;

@@ -1,7 +1,8 @@
 // HiTMapPlanner's goal distance (issue 5): ObstacleMemory's known_walls distance on hand-made local maps - a wall
 // between goal and point (the hand-computed 8-connected detour), open space (the Euclidean distance within a
 // coarse cell's diagonal), a wall seen clear again, a goal walled in, and the search kept between calls against a
-// fresh one - and the hitmap.goal_distance and hitmap.w_r options (parsing, bad values naming the key).
+// fresh one - the hitmap.goal_distance, hitmap.w_r and hitmap.avoid_* options (parsing, bad values naming the key),
+// and AvoidedPlaces, the places a stalled path leaves out of the searches.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +12,7 @@
 
 #include "hitmap/common/Error.h"
 #include "hitmap/io/ParamTable.h"
+#include "hitmap/planners/hitmap/AvoidedPlaces.h"
 #include "hitmap/planners/hitmap/HiTMapPlanner.h"
 #include "hitmap/planners/hitmap/ObstacleMemory.h"
 #include "support/OccupancyMaps.h"
@@ -207,4 +209,62 @@ TEST(HiTMapPlannerParams, GoalDistanceParsesAndBadValuesNameTheKey) {
   refused(bad, "w_r");
   bad.w_r = std::numeric_limits<double>::quiet_NaN();
   refused(bad, "w_r");
+  // Stalled places: on by default (100 frames), 0 turns them off; negative or not finite refused.
+  EXPECT_EQ(p.avoid_frames, 100);
+  table.set("hitmap.avoid_frames=0");
+  EXPECT_EQ(p.avoid_frames, 0);
+  EXPECT_NO_THROW(HiTMapPlanner{p});
+  bad = p;
+  bad.avoid_frames = -1;
+  refused(bad, "avoid_frames");
+  bad = p;
+  bad.avoid_ahead_m = std::numeric_limits<double>::infinity();
+  refused(bad, "avoid_ahead_m");
+  bad = p;
+  bad.avoid_radius_m = -0.1;
+  refused(bad, "avoid_radius_m");
+}
+
+TEST(AvoidedPlaces, TakeThePathAheadOfTheRobotRenewAndExpire) {
+  using hitmap::planners::AvoidedPlaces;
+  AvoidedPlaces places;
+  // From the robot at the origin east along y = 0, waypoints every 0.3 m.
+  std::vector<Vec2> path;
+  for (int i = 0; i <= 10; ++i) path.emplace_back(0.3 * i, 0.0);
+  places.addPath(/*frame=*/10, path, /*ahead_m=*/1.0, /*beyond_m=*/0.6, /*radius_m=*/0.2, /*hold_frames=*/50);
+  // The waypoints within 1 m along it: 0.3, 0.6, 0.9 (the robot's own is not one).
+  ASSERT_EQ(places.places().size(), 3u);
+  EXPECT_NEAR(places.places().back().position_O.x(), 0.9, 1e-12);
+  EXPECT_EQ(places.places().front().until_frame, 60u);
+  // A first waypoint 1.2 m away, beyond ahead_m: taken all the same (at least one farther than beyond_m).
+  AvoidedPlaces far;
+  far.addPath(0, {Vec2(0.0, 0.0), Vec2(0.1, 0.0), Vec2(1.3, 0.0), Vec2(2.5, 0.0)}, 1.0, 0.6, 0.2, 50);
+  ASSERT_EQ(far.places().size(), 2u);
+  EXPECT_NEAR(far.places().back().position_O.x(), 1.3, 1e-12);
+  // The same path later renews the places instead of adding new ones.
+  places.addPath(40, path, 1.0, 0.6, 0.2, 50);
+  ASSERT_EQ(places.places().size(), 3u);
+  EXPECT_EQ(places.places().front().until_frame, 90u);
+  places.expire(89);
+  EXPECT_EQ(places.places().size(), 3u);
+  places.expire(90);
+  EXPECT_TRUE(places.empty());
+}
+
+TEST(AvoidedPlaces, MaskEveryNodeNearAPlaceWhateverItsSubmap) {
+  using hitmap::planners::AvoidedPlaces;
+  AvoidedPlaces places;
+  places.addPath(0, {Vec2(0.0, 0.0), Vec2(1.0, 0.0)}, 1.0, 0.6, 0.2, 10);
+  std::vector<hitmap::topology::LocalAreaNode> nodes(4);
+  nodes[0].position_O = Vec2(1.0, 0.0);   // the waypoint itself (live)
+  nodes[1].position_O = Vec2(1.1, 0.15);  // another lap's vertex at the same place (0.18 m)
+  nodes[1].ref = {3, 7};
+  nodes[2].position_O = Vec2(1.0, 0.3);   // the next lattice point
+  nodes[3].position_O = Vec2(0.0, 0.0);   // the robot's
+  std::vector<std::uint8_t> mask;
+  ASSERT_TRUE(places.mask(nodes, 0.2, mask));
+  EXPECT_EQ(mask, (std::vector<std::uint8_t>{1, 1, 0, 0}));
+  places.clear();
+  EXPECT_FALSE(places.mask(nodes, 0.2, mask));
+  EXPECT_EQ(mask, (std::vector<std::uint8_t>(4, 0)));
 }

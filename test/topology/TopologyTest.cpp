@@ -318,6 +318,72 @@ TEST(LocalArea, SearchesFromSeveralStartsWithTheirCostsAndKeepsTheCheapestTotal)
   EXPECT_EQ(std::count(all.begin(), all.end(), 1), static_cast<long>(area.nodes().size()));
 }
 
+TEST(LocalArea, SearchesLeaveAvoidedNodesOutAndGoRound) {
+  // Open ground as above; the node halfway between west and east is avoided (HiTMapPlanner's stalled places).
+  Scene s;
+  s.topology.advance(Pose2(), 1, kK, kRes);
+  s.map = hitmap::test::makeMap(20, kRes, Vec2i(-10, -10), [](int, int) { return CellClass::Traversable; });
+  s.roadmap.update(s.map, nullptr, 1, s.topology.currentId());
+  LocalArea area(LocalArea::Params{});
+  area.build(s.topology, s.roadmap, &s.map);
+  auto nodeAt = [&](double x, double y) {
+    for (std::uint32_t n = 0; n < area.nodes().size(); ++n)
+      if ((area.nodes()[n].position_O - Vec2(x, y)).norm() < 1e-6) return n;
+    ADD_FAILURE() << "no node at " << x << ", " << y;
+    return 0u;
+  };
+  const std::uint32_t west = nodeAt(-0.55, 0.05), mid = nodeAt(0.05, 0.05), east = nodeAt(0.65, 0.05);
+  std::vector<std::uint8_t> avoid(area.nodes().size(), 0);
+  avoid[mid] = 1;
+  double length = 0.0;
+  const auto path = area.shortestPath({{west, 0.0}}, east, &length, &avoid);
+  ASSERT_FALSE(path.empty());
+  EXPECT_EQ(std::count(path.begin(), path.end(), mid), 0);
+  // Round the avoided node: two diagonal steps for the two straight ones through it (4 x 0.3 m straight in all).
+  EXPECT_NEAR(length, 2 * 0.3 + 2 * 0.3 * std::sqrt(2.0), 1e-5);
+  std::vector<double> cost;
+  area.costsFrom({{west, 0.0}}, cost, &avoid);
+  EXPECT_TRUE(std::isinf(cost[mid]));
+  EXPECT_NEAR(cost[east], length, 1e-5);
+  // An avoided start is not searched from: only the other one starts.
+  EXPECT_EQ(area.shortestPath({{mid, 0.0}, {west, 1.0}}, east, nullptr, &avoid).front(), west);
+  area.costsFrom({{mid, 0.0}}, cost, &avoid);
+  EXPECT_TRUE(std::none_of(cost.begin(), cost.end(), [](double c) { return std::isfinite(c); }));
+}
+
+TEST(LocalArea, APinnedSubmapTakesTheLastPlaceUnderTheCap) {
+  // The strip of the first test: submaps in a row, each joined to the one before.
+  Scene s;
+  const auto open = [](int, int) { return CellClass::Traversable; };
+  s.topology.advance(Pose2(), 1, kK, kRes);
+  for (int step = 0; step <= 40; ++step) {
+    const Vec2i origin(-25 + 3 * step, -25);
+    s.map = hitmap::test::makeMap(50, kRes, origin, open);
+    s.topology.advance(Pose2((origin.x() + 25) * kRes, 0.0, 0.0), 2 + step, kK, kRes);
+    s.topology.freeze(s.roadmap.update(s.map, nullptr, 2 + step, s.topology.currentId()));
+  }
+  const int current = s.topology.currentId();
+  ASSERT_GE(current, 2);  // submap 0 is not a neighbour of the current one
+  LocalArea::Params capped{100, false, true, false, 2};  // every hop, no window submaps, at most 2 submaps
+  LocalArea area(capped);
+  area.build(s.topology, s.roadmap, &s.map);
+  ASSERT_EQ(area.submaps(), (std::vector<int>{current, current - 1}));
+  // Submap 0, left out by the cap, takes the neighbour's place; the current one stays first.
+  area.build(s.topology, s.roadmap, &s.map, nullptr, {0});
+  EXPECT_EQ(area.submaps(), (std::vector<int>{current, 0}));
+  EXPECT_TRUE(area.hasSubmap(0));
+  EXPECT_FALSE(area.hasSubmap(current - 1));
+  EXPECT_GE(area.nodeOf(0, 0), 0);
+  // One merged anyway changes nothing; unknown ids are ignored.
+  area.build(s.topology, s.roadmap, &s.map, nullptr, {current - 1, -1, 1000});
+  EXPECT_EQ(area.submaps(), (std::vector<int>{current, current - 1}));
+  // Without a cap a pinned submap is merged after the others.
+  LocalArea::Params one_hop{1, false, true, false, 0};
+  LocalArea near(one_hop);
+  near.build(s.topology, s.roadmap, &s.map, nullptr, {0});
+  EXPECT_EQ(near.submaps(), (std::vector<int>{current, current - 1, 0}));
+}
+
 TEST(LoopValidator, AcceptsARevisitAndRejectsACandidateBehindAWallNamingWhy) {
   // Submap 0 was built on the south side of a wall (global rows >= 8 are beyond it); the robot is back there.
   const auto world = [](int, int gy) { return gy == 8 ? CellClass::NonTraversable : CellClass::Traversable; };

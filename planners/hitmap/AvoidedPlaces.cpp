@@ -1,0 +1,47 @@
+#include "hitmap/planners/hitmap/AvoidedPlaces.h"
+
+#include <algorithm>
+
+namespace hitmap::planners {
+
+void AvoidedPlaces::addPath(std::uint32_t frame, const std::vector<Vec2>& path_O, double ahead_m, double beyond_m,
+                            double radius_m, int hold_frames) {
+  const std::uint32_t until = frame + static_cast<std::uint32_t>(std::max(0, hold_frames));
+  double along = 0.0;
+  bool reached_beyond = false;
+  for (std::size_t i = 1; i < path_O.size(); ++i) {
+    along += (path_O[i] - path_O[i - 1]).norm();
+    if (along > ahead_m && reached_beyond) break;
+    reached_beyond = reached_beyond || (path_O[i] - path_O.front()).norm() > beyond_m;
+    bool renewed = false;
+    for (Place& p : places_)
+      if ((p.position_O - path_O[i]).norm() <= radius_m) {
+        p.until_frame = std::max(p.until_frame, until);
+        renewed = true;
+      }
+    if (!renewed) places_.push_back({path_O[i], until});
+  }
+}
+
+void AvoidedPlaces::expire(std::uint32_t frame) {
+  places_.erase(
+      std::remove_if(places_.begin(), places_.end(), [frame](const Place& p) { return frame >= p.until_frame; }),
+      places_.end());
+}
+
+bool AvoidedPlaces::mask(const std::vector<topology::LocalAreaNode>& nodes, double radius_m,
+                         std::vector<std::uint8_t>& mask) const {
+  mask.assign(nodes.size(), 0);
+  bool any = false;
+  const double r2 = radius_m * radius_m;
+  for (std::size_t n = 0; n < nodes.size(); ++n)
+    for (const Place& p : places_)
+      if ((nodes[n].position_O - p.position_O).squaredNorm() <= r2) {
+        mask[n] = 1;
+        any = true;
+        break;
+      }
+  return any;
+}
+
+}  // namespace hitmap::planners
