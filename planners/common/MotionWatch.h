@@ -16,6 +16,7 @@ class MotionWatch {
     if ((robot_O - spot_O_).norm() > radius_m) reset(robot_O);
     return ++frames_ > max_frames;
   }
+  int frames() const { return frames_; }  // counted at this spot (1: the first since a reset or a move)
 
  private:
   Vec2 spot_O_ = Vec2::Zero();

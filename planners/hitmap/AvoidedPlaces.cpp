@@ -4,23 +4,36 @@
 
 namespace hitmap::planners {
 
-void AvoidedPlaces::addPath(std::uint32_t frame, const std::vector<Vec2>& path_O, double ahead_m, double beyond_m,
-                            double radius_m, int hold_frames) {
-  const std::uint32_t until = frame + static_cast<std::uint32_t>(std::max(0, hold_frames));
+void AvoidedPlaces::note(const std::vector<Vec2>& path_O) {
   double along = 0.0;
   bool reached_beyond = false;
   for (std::size_t i = 1; i < path_O.size(); ++i) {
     along += (path_O[i] - path_O[i - 1]).norm();
-    if (along > ahead_m && reached_beyond) break;
-    reached_beyond = reached_beyond || (path_O[i] - path_O.front()).norm() > beyond_m;
+    if (along > params_.ahead_m && reached_beyond) break;
+    reached_beyond = reached_beyond || (path_O[i] - path_O.front()).norm() > params_.beyond_m;
+    const bool known = std::any_of(noted_.begin(), noted_.end(),
+                                   [&](const Vec2& p) { return (p - path_O[i]).norm() <= params_.radius_m; });
+    if (!known) noted_.push_back(path_O[i]);
+  }
+}
+
+void AvoidedPlaces::avoidNoted(std::uint32_t frame, int hold_frames) {
+  const std::uint32_t until = frame + static_cast<std::uint32_t>(std::max(0, hold_frames));
+  for (const Vec2& q : noted_) {
     bool renewed = false;
     for (Place& p : places_)
-      if ((p.position_O - path_O[i]).norm() <= radius_m) {
+      if ((p.position_O - q).norm() <= params_.radius_m) {
         p.until_frame = std::max(p.until_frame, until);
         renewed = true;
       }
-    if (!renewed) places_.push_back({path_O[i], until});
+    if (!renewed) places_.push_back({q, until});
   }
+  noted_.clear();
+}
+
+bool AvoidedPlaces::contains(const Vec2& q) const {
+  return std::any_of(places_.begin(), places_.end(),
+                     [&](const Place& p) { return (p.position_O - q).norm() <= params_.radius_m; });
 }
 
 void AvoidedPlaces::expire(std::uint32_t frame) {
@@ -29,11 +42,10 @@ void AvoidedPlaces::expire(std::uint32_t frame) {
       places_.end());
 }
 
-bool AvoidedPlaces::mask(const std::vector<topology::LocalAreaNode>& nodes, double radius_m,
-                         std::vector<std::uint8_t>& mask) const {
+bool AvoidedPlaces::mask(const std::vector<topology::LocalAreaNode>& nodes, std::vector<std::uint8_t>& mask) const {
   mask.assign(nodes.size(), 0);
   bool any = false;
-  const double r2 = radius_m * radius_m;
+  const double r2 = params_.radius_m * params_.radius_m;
   for (std::size_t n = 0; n < nodes.size(); ++n)
     for (const Place& p : places_)
       if ((nodes[n].position_O - p.position_O).squaredNorm() <= r2) {

@@ -14,28 +14,48 @@ namespace hitmap::planners {
 // correction error, a route's exit into a submap not merged - and the next path found without them goes round.
 // Places, not node indices: the local area is rebuilt every frame, and where laps overlap several submaps hold a
 // node at the same spot, all of which are left out.
+//
+// Use: while the robot stands, note() each frame's path (a robot that turns from one path to another, each
+// looking free while the camera faces the other, stalls on both); at the stall avoidNoted(); once it moves on,
+// forgetNoted().
 class AvoidedPlaces {
  public:
+  struct Params {
+    double ahead_m = 1.0;   // the waypoints this far along a path ...
+    double beyond_m = 0.6;  // ... and at least up to the first one farther than this from the robot
+    double radius_m = 0.2;  // the nodes this near a place are avoided; waypoints this near count as one place
+  };
   struct Place {
     Vec2 position_O = Vec2::Zero();
     std::uint32_t until_frame = 0;  // active while frame < until_frame
   };
 
-  // Adds the waypoints of `path_O` (from the robot on: the first is the robot) up to ahead_m along it, and at
-  // least up to the first one farther than beyond_m from the robot, until frame + hold_frames; a waypoint within
-  // radius_m of an active place renews that place.
-  void addPath(std::uint32_t frame, const std::vector<Vec2>& path_O, double ahead_m, double beyond_m, double radius_m,
-               int hold_frames);
+  AvoidedPlaces() = default;
+  explicit AvoidedPlaces(const Params& params) : params_(params) {}
+
+  // Notes the waypoints of `path_O` (from the robot on: the first is the robot) that Params name.
+  void note(const std::vector<Vec2>& path_O);
+  // The noted waypoints become places until frame + hold_frames (renewing a place they lie at); the note is cleared.
+  void avoidNoted(std::uint32_t frame, int hold_frames);
+  void forgetNoted() { noted_.clear(); }
   // Drops the places that expired at `frame`.
   void expire(std::uint32_t frame);
-  // mask[n] = 1 for the nodes within radius_m of a place, else 0; false (mask cleared) when no node is.
-  bool mask(const std::vector<topology::LocalAreaNode>& nodes, double radius_m, std::vector<std::uint8_t>& mask) const;
+  // mask[n] = 1 for the nodes within radius_m of a place, else 0; false (mask all 0) when no node is.
+  bool mask(const std::vector<topology::LocalAreaNode>& nodes, std::vector<std::uint8_t>& mask) const;
+  // A place lies within radius_m of p (for targets that are no node of the local area: a route's vertex across).
+  bool contains(const Vec2& p) const;
   const std::vector<Place>& places() const { return places_; }
+  const std::vector<Vec2>& noted() const { return noted_; }
   bool empty() const { return places_.empty(); }
-  void clear() { places_.clear(); }
+  void clear() {
+    places_.clear();
+    noted_.clear();
+  }
 
  private:
+  Params params_;
   std::vector<Place> places_;
+  std::vector<Vec2> noted_;
 };
 
 }  // namespace hitmap::planners

@@ -15,6 +15,7 @@ namespace hitmap::planners {
 namespace {
 constexpr double kSameNodeM = 0.15;    // half the paper's 0.3 m lattice
 constexpr double kStallRadiusM = 0.3;  // as the view planners' MotionWatch
+constexpr std::size_t kMaxPins = 3;    // routes' submaps pinned at once (the newest)
 
 // The rest of `path` from the robot on: from the waypoint after the path point nearest to the robot.
 std::vector<Vec2> remainingPath(const std::vector<Vec2>& path, const Vec2& robot) {
@@ -33,7 +34,10 @@ ObstacleMemory::Params wallParams(const HiTMapPlanner::Params& p) {
 }  // namespace
 
 HiTMapPlanner::HiTMapPlanner(const Params& p)
-    : params_(p), known_walls_(p.goal_distance == "known_walls"), walls_(wallParams(p)) {
+    : params_(p),
+      known_walls_(p.goal_distance == "known_walls"),
+      walls_(wallParams(p)),
+      avoided_(AvoidedPlaces::Params{p.avoid_ahead_m, p.start_radius_m, p.avoid_radius_m}) {
   if (p.goal_distance != "euclidean" && p.goal_distance != "known_walls")
     throw Error("HiTMapPlanner: goal_distance must be euclidean or known_walls, got '" + p.goal_distance + "'");
   if (!(p.w_d >= 0.0) || !(p.w_l >= 0.0) || !std::isfinite(p.w_d) || !std::isfinite(p.w_l) || p.w_d + p.w_l <= 0.0)
@@ -45,7 +49,7 @@ HiTMapPlanner::HiTMapPlanner(const Params& p)
     throw Error("HiTMapPlanner: goal_radius_m and start_radius_m must be > 0");
   if (p.blocked_frames < 1 || p.stall_frames < 1)
     throw Error("HiTMapPlanner: blocked_frames and stall_frames must be >= 1");
-  if (p.avoid_frames < 0) throw Error("HiTMapPlanner: avoid_frames must be >= 0");
+  if (p.avoid_frames < 0 || p.pin_frames < 0) throw Error("HiTMapPlanner: avoid_frames and pin_frames must be >= 0");
   if (!(p.avoid_ahead_m >= 0.0) || !std::isfinite(p.avoid_ahead_m) || !(p.avoid_radius_m >= 0.0) ||
       !std::isfinite(p.avoid_radius_m))
     throw Error("HiTMapPlanner: avoid_ahead_m and avoid_radius_m must be finite and >= 0");
@@ -73,6 +77,7 @@ void bindParams(io::ParamTable& t, const std::string& prefix, HiTMapPlanner::Par
                "frames the next avoid_ahead_m of a path the robot stalled on stay out of the searches (0: off)");
   HITMAP_PARAM(t, prefix, p, avoid_ahead_m, "how far along the stalled path nodes are avoided");
   HITMAP_PARAM(t, prefix, p, avoid_radius_m, "nodes this near an avoided waypoint are avoided (every submap's)");
+  HITMAP_PARAM(t, prefix, p, pin_frames, "frames the submap a route beyond the local area leads into stays merged");
   HITMAP_PARAM(t, prefix, p, hold_frames, "frames the last path is kept when its frontier drops out of the graph");
   t.addChoice(io::ParamTable::join(prefix, "goal_distance"), &p.goal_distance, {"euclidean", "known_walls"},
               "dist(frontier, goal): straight line (paper) or around the walls seen so far");
@@ -134,13 +139,20 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
   backtracing_ = false;
   // Whatever the mode, a robot that stays within 0.3 m for stall_frames frames while following a path leaves the
   // path's next avoid_ahead_m out of the searches for avoid_frames frames (AvoidedPlaces).
+  // Every path of the stall counts: a robot turning from one path to another (each looks free while the camera
+  // faces the other) stalls on both.
   avoided_.expire(in.frame);
-  if (last_plan_.empty()) {
+  if (last_plan_.empty() || params_.avoid_frames == 0) {
     progress_watch_.reset(robot);
-  } else if (params_.avoid_frames > 0 && progress_watch_.stalled(robot, kStallRadiusM, params_.stall_frames)) {
-    avoided_.addPath(in.frame, remainingPath(last_plan_, robot), params_.avoid_ahead_m, params_.start_radius_m,
-                     params_.avoid_radius_m, params_.avoid_frames);
-    progress_watch_.reset(robot);
+    avoided_.forgetNoted();
+  } else {
+    const bool stood = progress_watch_.stalled(robot, kStallRadiusM, params_.stall_frames);
+    if (progress_watch_.frames() == 1) avoided_.forgetNoted();  // the robot moved on: a new spot
+    avoided_.note(remainingPath(last_plan_, robot));
+    if (stood) {
+      avoided_.avoidNoted(in.frame, params_.avoid_frames);
+      progress_watch_.reset(robot);
+    }
   }
   auto givenUp = [&](const Vec2& f) {
     for (const Vec2& g : given_up_)
@@ -151,8 +163,13 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
   // The submap the last frame's route continues into must be merged: where many laps' submaps neighbour the
   // current one, the cap leaves it out, and the robot reaches the route's exit to find the route no further on
   // (the soak's stall).
-  in.map->setPinnedSubmaps(std::move(route_submaps_));
-  route_submaps_.clear();
+  // A pin lasts pin_frames frames: merged, the submap turns the route into a local path that no longer pins it,
+  // and unpinned the next frame the route leaves by the exit again - the robot turns from one to the other.
+  pins_.erase(std::remove_if(pins_.begin(), pins_.end(), [&](const auto& p) { return in.frame >= p.second; }),
+              pins_.end());
+  pinned_ids_.clear();
+  for (const auto& p : pins_) pinned_ids_.push_back(p.first);
+  in.map->setPinnedSubmaps(pinned_ids_);
   const topology::LocalArea& area = in.map->localArea();
   const auto& nodes = area.nodes();
 
@@ -190,7 +207,7 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
   if (starts.empty()) return plan;
   // The avoided places, except the start nodes (the robot is there already).
   const std::vector<std::uint8_t>* avoid = nullptr;
-  if (!avoided_.empty() && avoided_.mask(nodes, params_.avoid_radius_m, avoid_mask_)) {
+  if (!avoided_.empty() && avoided_.mask(nodes, avoid_mask_)) {
     for (const auto& s : starts) avoid_mask_[s.node] = 0;
     avoid = &avoid_mask_;
   }
@@ -218,7 +235,7 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
     Vec2 across = Vec2::Zero();
     int across_submap = -1;
     if (!routeExit(*in.map, area, t, exit, across, across_submap)) return std::vector<Vec2>();
-    route_submaps_.assign(1, across_submap);
+    pin(across_submap, in.frame);
     std::vector<Vec2> w = pathTo(exit);
     w.push_back(across);
     return w;
@@ -329,6 +346,17 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
   return plan;
 }
 
+void HiTMapPlanner::pin(int submap, std::uint32_t frame) {
+  const std::uint32_t until = frame + 1 + static_cast<std::uint32_t>(params_.pin_frames);
+  for (auto& p : pins_)
+    if (p.first == submap) {
+      p.second = until;
+      return;
+    }
+  pins_.emplace_back(submap, until);
+  if (pins_.size() > kMaxPins) pins_.erase(pins_.begin());  // the oldest
+}
+
 void HiTMapPlanner::searchBeyond(const HiTMap& map, const topology::LocalArea& area) {
   const topology::ComponentGraph& graph = map.components();
   graph.centroidsInOdometry(map.topology(), centroids_O_);
@@ -407,6 +435,7 @@ bool HiTMapPlanner::routeExit(const HiTMap& map, const topology::LocalArea& area
       const std::int64_t n = area.nodeOf(s_in, i_in);
       if (n < 0 || !std::isfinite(cost_[static_cast<std::size_t>(n)])) continue;
       const Vec2 p_next = topology.positionInOdometry(s_next, i_next);
+      if (avoided_.contains(p_next)) continue;  // a vertex across that the robot stalled at
       const Vec2& p_in = area.nodes()[static_cast<std::size_t>(n)].position_O;
       const double total = cost_[static_cast<std::size_t>(n)] + (p_next - p_in).norm() + (onward - p_next).norm();
       if (total < best) {

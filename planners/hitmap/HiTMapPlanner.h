@@ -82,6 +82,10 @@ class HiTMapPlanner : public ExplorationPlanner {
     // out of the local area - would otherwise get the same path frame after frame (the soak's stalls). The
     // places are ignored in a frame where they hold every start node.
     int avoid_frames = 100;
+    // A route to a target beyond the local area leaves by an exit into a submap the local area may leave out
+    // (its cap filled by the laps of a patrol): that submap is merged (pinned, LocalArea::build) for the next
+    // pin_frames frames, so that the robot at the exit finds the route going on.
+    int pin_frames = 20;
     double avoid_ahead_m = 1.0;
     double avoid_radius_m = 0.2;
     // When the chosen frontier drops out of the reachable graph, the last path is kept for up to hold_frames frames
@@ -105,7 +109,7 @@ class HiTMapPlanner : public ExplorationPlanner {
     blocked_ = 0;
     watch_ = MotionWatch();
     last_path_.clear();
-    route_submaps_.clear();
+    pins_.clear();
     last_plan_.clear();
     progress_watch_ = MotionWatch();
     avoided_.clear();
@@ -172,7 +176,9 @@ class HiTMapPlanner : public ExplorationPlanner {
   MotionWatch progress_watch_;      // stalls on any plan (avoid_frames)
   AvoidedPlaces avoided_;
   std::vector<std::uint8_t> avoid_mask_;  // per local-area node: in an avoided place
-  std::vector<int> route_submaps_;  // the submap the last route beyond the local area continues into (pinned)
+  void pin(int submap, std::uint32_t frame);  // Params::pin_frames
+  std::vector<std::pair<int, std::uint32_t>> pins_;  // (submap a route beyond the local area led into, until frame)
+  std::vector<int> pinned_ids_;
   std::vector<Vec2> candidate_points_;
   std::vector<double> goal_distances_;
 };

@@ -58,17 +58,15 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
     }
   }
 
-  // Pinned submaps the rules above left out: in the room the cap leaves, else over the last ones chosen.
+  // Pinned submaps the cap left out, over the last ones chosen (where the cap left room, nothing was left out:
+  // the rules above did not choose them, and the window takes them in when the robot gets there).
   std::size_t replace = submaps_.size();
   for (int id : pinned) {
+    if (submaps_.size() < cap) break;
     if (id < 0 || id >= static_cast<int>(merged_.size()) || merged_[id]) continue;
-    if (submaps_.size() < cap) {
-      submaps_.push_back(id);
-    } else {
-      if (replace <= 1) break;  // only the current one left
-      merged_[submaps_[--replace]] = 0;
-      submaps_[replace] = id;
-    }
+    if (replace <= 1) break;  // only the current one left
+    merged_[submaps_[--replace]] = 0;
+    submaps_[replace] = id;
     merged_[id] = 1;
   }
 

@@ -72,10 +72,9 @@ class LocalArea {
 
   // map: the current local occupancy (for clearing frontiers and the window); may be nullptr. components: the
   // frozen submaps' extents, for window_submaps; may be nullptr (topological neighbours only).
-  // pinned: submaps that must be merged (a planner's route beyond the local area continues into them): one left
-  // out by the cap takes the place of the last submap chosen (never the current one); unknown ids are ignored.
-  // Where the cap leaves room they are merged whether chosen or not, after the others, so pinning changes
-  // nothing where the rules above merge them anyway.
+  // pinned: submaps a planner's route beyond the local area continues into: when the cap is reached, one left out
+  // takes the place of the last submap chosen (never the current one). Where the cap leaves room, or the rules
+  // above merge them anyway, pinning changes nothing; unknown ids are ignored.
   void build(Topology& topology, const roadmap::Roadmap& live, const map::OccupancyGrid* map,
              const ComponentGraph* components = nullptr, const std::vector<int>& pinned = {});
 

@@ -209,14 +209,19 @@ TEST(HiTMapPlannerParams, GoalDistanceParsesAndBadValuesNameTheKey) {
   refused(bad, "w_r");
   bad.w_r = std::numeric_limits<double>::quiet_NaN();
   refused(bad, "w_r");
-  // Stalled places: on by default (100 frames), 0 turns them off; negative or not finite refused.
+  // Stalled places and route pins: on by default (100 and 20 frames), 0 turns them off; negative or not finite
+  // refused.
   EXPECT_EQ(p.avoid_frames, 100);
   table.set("hitmap.avoid_frames=0");
   EXPECT_EQ(p.avoid_frames, 0);
   EXPECT_NO_THROW(HiTMapPlanner{p});
+  EXPECT_EQ(p.pin_frames, 20);
   bad = p;
   bad.avoid_frames = -1;
   refused(bad, "avoid_frames");
+  bad = p;
+  bad.pin_frames = -1;
+  refused(bad, "pin_frames");
   bad = p;
   bad.avoid_ahead_m = std::numeric_limits<double>::infinity();
   refused(bad, "avoid_ahead_m");
@@ -225,27 +230,42 @@ TEST(HiTMapPlannerParams, GoalDistanceParsesAndBadValuesNameTheKey) {
   refused(bad, "avoid_radius_m");
 }
 
-TEST(AvoidedPlaces, TakeThePathAheadOfTheRobotRenewAndExpire) {
+TEST(AvoidedPlaces, NoteThePathsAheadOfTheRobotThenAvoidRenewAndExpire) {
   using hitmap::planners::AvoidedPlaces;
-  AvoidedPlaces places;
+  AvoidedPlaces places(AvoidedPlaces::Params{/*ahead_m=*/1.0, /*beyond_m=*/0.6, /*radius_m=*/0.2});
   // From the robot at the origin east along y = 0, waypoints every 0.3 m.
-  std::vector<Vec2> path;
-  for (int i = 0; i <= 10; ++i) path.emplace_back(0.3 * i, 0.0);
-  places.addPath(/*frame=*/10, path, /*ahead_m=*/1.0, /*beyond_m=*/0.6, /*radius_m=*/0.2, /*hold_frames=*/50);
-  // The waypoints within 1 m along it: 0.3, 0.6, 0.9 (the robot's own is not one).
-  ASSERT_EQ(places.places().size(), 3u);
-  EXPECT_NEAR(places.places().back().position_O.x(), 0.9, 1e-12);
+  std::vector<Vec2> east;
+  for (int i = 0; i <= 10; ++i) east.emplace_back(0.3 * i, 0.0);
+  places.note(east);
+  // The waypoints within 1 m along it: 0.3, 0.6, 0.9 (the robot's own is not one); noted, not yet avoided.
+  ASSERT_EQ(places.noted().size(), 3u);
+  EXPECT_NEAR(places.noted().back().x(), 0.9, 1e-12);
+  EXPECT_TRUE(places.empty());
+  // The same path again adds nothing; a second path (the robot turning from one to the other) adds its own.
+  places.note(east);
+  places.note({Vec2(0.0, 0.0), Vec2(0.0, -0.3), Vec2(0.0, -0.6), Vec2(0.0, -0.9)});
+  ASSERT_EQ(places.noted().size(), 6u);
+  places.avoidNoted(/*frame=*/10, /*hold_frames=*/50);
+  EXPECT_TRUE(places.noted().empty());
+  ASSERT_EQ(places.places().size(), 6u);
   EXPECT_EQ(places.places().front().until_frame, 60u);
+  EXPECT_TRUE(places.contains(Vec2(0.62, 0.1)));
+  EXPECT_FALSE(places.contains(Vec2(1.5, 0.0)));
   // A first waypoint 1.2 m away, beyond ahead_m: taken all the same (at least one farther than beyond_m).
-  AvoidedPlaces far;
-  far.addPath(0, {Vec2(0.0, 0.0), Vec2(0.1, 0.0), Vec2(1.3, 0.0), Vec2(2.5, 0.0)}, 1.0, 0.6, 0.2, 50);
-  ASSERT_EQ(far.places().size(), 2u);
-  EXPECT_NEAR(far.places().back().position_O.x(), 1.3, 1e-12);
-  // The same path later renews the places instead of adding new ones.
-  places.addPath(40, path, 1.0, 0.6, 0.2, 50);
-  ASSERT_EQ(places.places().size(), 3u);
+  AvoidedPlaces far(AvoidedPlaces::Params{1.0, 0.6, 0.2});
+  far.note({Vec2(0.0, 0.0), Vec2(0.1, 0.0), Vec2(1.3, 0.0), Vec2(2.5, 0.0)});
+  ASSERT_EQ(far.noted().size(), 2u);
+  EXPECT_NEAR(far.noted().back().x(), 1.3, 1e-12);
+  far.forgetNoted();
+  far.avoidNoted(0, 50);
+  EXPECT_TRUE(far.empty());
+  // The same places avoided later are renewed, not added again; they expire at their frame.
+  places.note(east);
+  places.avoidNoted(40, 50);
+  ASSERT_EQ(places.places().size(), 6u);
   EXPECT_EQ(places.places().front().until_frame, 90u);
-  places.expire(89);
+  EXPECT_EQ(places.places().back().until_frame, 60u);  // the southern path's, not renewed
+  places.expire(60);
   EXPECT_EQ(places.places().size(), 3u);
   places.expire(90);
   EXPECT_TRUE(places.empty());
@@ -253,18 +273,19 @@ TEST(AvoidedPlaces, TakeThePathAheadOfTheRobotRenewAndExpire) {
 
 TEST(AvoidedPlaces, MaskEveryNodeNearAPlaceWhateverItsSubmap) {
   using hitmap::planners::AvoidedPlaces;
-  AvoidedPlaces places;
-  places.addPath(0, {Vec2(0.0, 0.0), Vec2(1.0, 0.0)}, 1.0, 0.6, 0.2, 10);
+  AvoidedPlaces places(AvoidedPlaces::Params{1.0, 0.6, 0.2});
+  places.note({Vec2(0.0, 0.0), Vec2(1.0, 0.0)});
+  places.avoidNoted(0, 10);
   std::vector<hitmap::topology::LocalAreaNode> nodes(4);
   nodes[0].position_O = Vec2(1.0, 0.0);   // the waypoint itself (live)
   nodes[1].position_O = Vec2(1.1, 0.15);  // another lap's vertex at the same place (0.18 m)
   nodes[1].ref = {3, 7};
-  nodes[2].position_O = Vec2(1.0, 0.3);   // the next lattice point
-  nodes[3].position_O = Vec2(0.0, 0.0);   // the robot's
+  nodes[2].position_O = Vec2(1.0, 0.3);  // the next lattice point
+  nodes[3].position_O = Vec2(0.0, 0.0);  // the robot's
   std::vector<std::uint8_t> mask;
-  ASSERT_TRUE(places.mask(nodes, 0.2, mask));
+  ASSERT_TRUE(places.mask(nodes, mask));
   EXPECT_EQ(mask, (std::vector<std::uint8_t>{1, 1, 0, 0}));
   places.clear();
-  EXPECT_FALSE(places.mask(nodes, 0.2, mask));
+  EXPECT_FALSE(places.mask(nodes, mask));
   EXPECT_EQ(mask, (std::vector<std::uint8_t>(4, 0)));
 }

@@ -377,11 +377,11 @@ TEST(LocalArea, APinnedSubmapTakesTheLastPlaceUnderTheCap) {
   // One merged anyway changes nothing; unknown ids are ignored.
   area.build(s.topology, s.roadmap, &s.map, nullptr, {current - 1, -1, 1000});
   EXPECT_EQ(area.submaps(), (std::vector<int>{current, current - 1}));
-  // Without a cap a pinned submap is merged after the others.
+  // Where the cap leaves room, pinning changes nothing (the rules chose what they chose; nothing was left out).
   LocalArea::Params one_hop{1, false, true, false, 0};
   LocalArea near(one_hop);
   near.build(s.topology, s.roadmap, &s.map, nullptr, {0});
-  EXPECT_EQ(near.submaps(), (std::vector<int>{current, current - 1, 0}));
+  EXPECT_EQ(near.submaps(), (std::vector<int>{current, current - 1}));
 }
 
 TEST(LoopValidator, AcceptsARevisitAndRejectsACandidateBehindAWallNamingWhy) {
