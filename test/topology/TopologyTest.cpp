@@ -184,20 +184,42 @@ struct Scene {
   Topology topology{Topology::Params{}};
 };
 
+// The robot drove east 3 windows' worth in steps of 3 cells over open ground: bins left the window and froze, a
+// row of submaps each joined to the one before.
+void driveEastStrip(Scene& s) {
+  const auto open = [](int, int) { return CellClass::Traversable; };
+  s.topology.advance(Pose2(), 1, kK, kRes);
+  for (int step = 0; step <= 40; ++step) {
+    const Vec2i origin(-25 + 3 * step, -25);
+    s.map = hitmap::test::makeMap(50, kRes, origin, open);
+    s.topology.advance(Pose2((origin.x() + 25) * kRes, 0.0, 0.0), 2 + step, kK, kRes);
+    s.topology.freeze(s.roadmap.update(s.map, nullptr, 2 + step, s.topology.currentId()));
+  }
+}
+
+// Open ground: live vertices on the 0.3 m lattice of a 20-cell window at the origin, in one local area.
+struct OpenGround {
+  Scene s;
+  LocalArea area{LocalArea::Params{}};
+  OpenGround() {
+    s.topology.advance(Pose2(), 1, kK, kRes);
+    s.map = hitmap::test::makeMap(20, kRes, Vec2i(-10, -10), [](int, int) { return CellClass::Traversable; });
+    s.roadmap.update(s.map, nullptr, 1, s.topology.currentId());
+    area.build(s.topology, s.roadmap, &s.map);
+  }
+  std::uint32_t nodeAt(double x, double y) const {
+    for (std::uint32_t n = 0; n < area.nodes().size(); ++n)
+      if ((area.nodes()[n].position_O - Vec2(x, y)).norm() < 1e-6) return n;
+    ADD_FAILURE() << "no node at " << x << ", " << y;
+    return 0u;
+  }
+};
+
 }  // namespace
 
 TEST(LocalArea, MergesTheLiveRoadmapTheCurrentSubmapAndItsNeighboursAndFindsPaths) {
   Scene s;
-  const auto open = [](int, int) { return CellClass::Traversable; };
-  s.topology.advance(Pose2(), 1, kK, kRes);
-  // Drive east 3 windows' worth in steps of 3 cells: bins leave the window and freeze.
-  for (int step = 0; step <= 40; ++step) {
-    const Vec2i origin(-25 + 3 * step, -25);
-    s.map = hitmap::test::makeMap(50, kRes, origin, open);
-    const double x = (origin.x() + 25) * kRes;
-    s.topology.advance(Pose2(x, 0.0, 0.0), 2 + step, kK, kRes);
-    s.topology.freeze(s.roadmap.update(s.map, nullptr, 2 + step, s.topology.currentId()));
-  }
+  driveEastStrip(s);
   ASSERT_GE(s.topology.submapCount(), 3u);
   LocalArea all(LocalArea::Params{100, false, true, true, 0});
   all.build(s.topology, s.roadmap, &s.map);
@@ -287,20 +309,9 @@ TEST(LocalArea, StitchesFrozenVerticesInTheLiveWindowToTheLiveRoadmap) {
 }
 
 TEST(LocalArea, SearchesFromSeveralStartsWithTheirCostsAndKeepsTheCheapestTotal) {
-  // Open ground: live vertices on the 0.3 m lattice of a 20-cell window at the origin.
-  Scene s;
-  s.topology.advance(Pose2(), 1, kK, kRes);
-  s.map = hitmap::test::makeMap(20, kRes, Vec2i(-10, -10), [](int, int) { return CellClass::Traversable; });
-  s.roadmap.update(s.map, nullptr, 1, s.topology.currentId());
-  LocalArea area(LocalArea::Params{});
-  area.build(s.topology, s.roadmap, &s.map);
-  auto nodeAt = [&](double x, double y) {
-    for (std::uint32_t n = 0; n < area.nodes().size(); ++n)
-      if ((area.nodes()[n].position_O - Vec2(x, y)).norm() < 1e-6) return n;
-    ADD_FAILURE() << "no node at " << x << ", " << y;
-    return 0u;
-  };
-  const std::uint32_t west = nodeAt(-0.55, 0.05), mid = nodeAt(0.05, 0.05), east = nodeAt(0.65, 0.05);
+  const OpenGround g;
+  const LocalArea& area = g.area;
+  const std::uint32_t west = g.nodeAt(-0.55, 0.05), mid = g.nodeAt(0.05, 0.05), east = g.nodeAt(0.65, 0.05);
   // From west at no cost or from mid at 0.5 m: mid's 0.5 + 0.6 beats west's 1.2.
   double length = 0.0;
   auto path = area.shortestPath({{west, 0.0}, {mid, 0.5}}, east, &length);
@@ -319,20 +330,10 @@ TEST(LocalArea, SearchesFromSeveralStartsWithTheirCostsAndKeepsTheCheapestTotal)
 }
 
 TEST(LocalArea, SearchesLeaveAvoidedNodesOutAndGoRound) {
-  // Open ground as above; the node halfway between west and east is avoided (HiTMapPlanner's stalled places).
-  Scene s;
-  s.topology.advance(Pose2(), 1, kK, kRes);
-  s.map = hitmap::test::makeMap(20, kRes, Vec2i(-10, -10), [](int, int) { return CellClass::Traversable; });
-  s.roadmap.update(s.map, nullptr, 1, s.topology.currentId());
-  LocalArea area(LocalArea::Params{});
-  area.build(s.topology, s.roadmap, &s.map);
-  auto nodeAt = [&](double x, double y) {
-    for (std::uint32_t n = 0; n < area.nodes().size(); ++n)
-      if ((area.nodes()[n].position_O - Vec2(x, y)).norm() < 1e-6) return n;
-    ADD_FAILURE() << "no node at " << x << ", " << y;
-    return 0u;
-  };
-  const std::uint32_t west = nodeAt(-0.55, 0.05), mid = nodeAt(0.05, 0.05), east = nodeAt(0.65, 0.05);
+  // The node halfway between west and east is avoided (HiTMapPlanner's stalled places).
+  const OpenGround g;
+  const LocalArea& area = g.area;
+  const std::uint32_t west = g.nodeAt(-0.55, 0.05), mid = g.nodeAt(0.05, 0.05), east = g.nodeAt(0.65, 0.05);
   std::vector<std::uint8_t> avoid(area.nodes().size(), 0);
   avoid[mid] = 1;
   double length = 0.0;
@@ -352,16 +353,8 @@ TEST(LocalArea, SearchesLeaveAvoidedNodesOutAndGoRound) {
 }
 
 TEST(LocalArea, APinnedSubmapTakesTheLastPlaceUnderTheCap) {
-  // The strip of the first test: submaps in a row, each joined to the one before.
   Scene s;
-  const auto open = [](int, int) { return CellClass::Traversable; };
-  s.topology.advance(Pose2(), 1, kK, kRes);
-  for (int step = 0; step <= 40; ++step) {
-    const Vec2i origin(-25 + 3 * step, -25);
-    s.map = hitmap::test::makeMap(50, kRes, origin, open);
-    s.topology.advance(Pose2((origin.x() + 25) * kRes, 0.0, 0.0), 2 + step, kK, kRes);
-    s.topology.freeze(s.roadmap.update(s.map, nullptr, 2 + step, s.topology.currentId()));
-  }
+  driveEastStrip(s);
   const int current = s.topology.currentId();
   ASSERT_GE(current, 2);  // submap 0 is not a neighbour of the current one
   LocalArea::Params capped{100, false, true, false, 2};  // every hop, no window submaps, at most 2 submaps
