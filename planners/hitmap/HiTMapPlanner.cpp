@@ -138,9 +138,9 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
   }
   backtracing_ = false;
   // Whatever the mode, a robot that stays within 0.3 m for stall_frames frames while following a path leaves the
-  // path's next avoid_ahead_m out of the searches for avoid_frames frames (AvoidedPlaces).
-  // Every path of the stall counts: a robot turning from one path to another (each looks free while the camera
-  // faces the other) stalls on both.
+  // next avoid_ahead_m of every path it was given meanwhile out of the searches for avoid_frames frames
+  // (AvoidedPlaces): a robot turning from one path to another (each looks free while the camera faces the other)
+  // stalls on both.
   avoided_.expire(in.frame);
   if (last_plan_.empty() || params_.avoid_frames == 0) {
     progress_watch_.reset(robot);
@@ -160,11 +160,11 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
     return false;
   };
 
-  // The submap the last frame's route continues into must be merged: where many laps' submaps neighbour the
-  // current one, the cap leaves it out, and the robot reaches the route's exit to find the route no further on
-  // (the soak's stall).
-  // A pin lasts pin_frames frames: merged, the submap turns the route into a local path that no longer pins it,
-  // and unpinned the next frame the route leaves by the exit again - the robot turns from one to the other.
+  // The submaps recent routes continued into are pinned: where many laps' submaps neighbour the current one, the
+  // cap leaves them out, and the robot reaches the route's exit to find the route no further on (the soak's
+  // stall). A pin lasts pin_frames frames: merged, the submap turns the route into a local path that no longer
+  // pins it, and unpinned the next frame the route leaves by the exit again - the robot turned from one to the
+  // other.
   pins_.erase(std::remove_if(pins_.begin(), pins_.end(), [&](const auto& p) { return in.frame >= p.second; }),
               pins_.end());
   pinned_ids_.clear();

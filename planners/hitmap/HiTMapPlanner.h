@@ -79,15 +79,15 @@ class HiTMapPlanner : public ExplorationPlanner {
     // them) out of the searches for avoid_frames frames (0: never), so that the next path goes round: stalls
     // the rules above do not name - a corner the controller turns Blocked and Following by turns, hidden cells
     // nearer than the camera sees, an old lap's vertex off the current map, a route's exit into a submap left
-    // out of the local area - would otherwise get the same path frame after frame (the soak's stalls). The
-    // places are ignored in a frame where they hold every start node.
+    // out of the local area - would otherwise get the same path frame after frame (the soak's stalls). Every
+    // path given while the robot stood counts; the start nodes are never left out (the robot is there already).
     int avoid_frames = 100;
-    // A route to a target beyond the local area leaves by an exit into a submap the local area may leave out
-    // (its cap filled by the laps of a patrol): that submap is merged (pinned, LocalArea::build) for the next
-    // pin_frames frames, so that the robot at the exit finds the route going on.
-    int pin_frames = 20;
     double avoid_ahead_m = 1.0;
     double avoid_radius_m = 0.2;
+    // A route to a target beyond the local area leaves by an exit into the next submap, which the local area's
+    // cap may leave out (filled by the laps of a patrol): that submap is pinned (LocalArea::build) for the next
+    // pin_frames frames, so that the robot at the exit finds the route going on.
+    int pin_frames = 20;
     // When the chosen frontier drops out of the reachable graph, the last path is kept for up to hold_frames frames
     // (the controller still checks every arc on the local map).
     int hold_frames = 10;
@@ -148,6 +148,7 @@ class HiTMapPlanner : public ExplorationPlanner {
   // no way).
   bool routeExit(const HiTMap& map, const topology::LocalArea& area, const FarTarget& target, std::uint32_t& exit,
                  Vec2& across_O, int& across_submap) const;
+  void pin(int submap, std::uint32_t frame);  // Params::pin_frames
 
   Params params_;
   std::optional<Vec2> last_frontier_;
@@ -172,11 +173,10 @@ class HiTMapPlanner : public ExplorationPlanner {
   std::vector<Vec2> centroids_O_;
   std::vector<Candidate> candidates_;
   std::vector<std::pair<double, std::uint32_t>> far_order_;  // (utility bound, component)
-  std::vector<Vec2> last_plan_;     // the plan returned last, whatever its mode
-  MotionWatch progress_watch_;      // stalls on any plan (avoid_frames)
+  std::vector<Vec2> last_plan_;  // the plan returned last, whatever its mode
+  MotionWatch progress_watch_;   // stalls on any plan (avoid_frames)
   AvoidedPlaces avoided_;
   std::vector<std::uint8_t> avoid_mask_;  // per local-area node: in an avoided place
-  void pin(int submap, std::uint32_t frame);  // Params::pin_frames
   std::vector<std::pair<int, std::uint32_t>> pins_;  // (submap a route beyond the local area led into, until frame)
   std::vector<int> pinned_ids_;
   std::vector<Vec2> candidate_points_;
