@@ -190,10 +190,8 @@ std::vector<RunSettings> validateMatrix(const Experiment& e, const RunMatrix& m)
     const std::string prefix = navigation::plannerKeyPrefix(p.name);
     factory->bind(table, prefix);
     for (const auto& f : e.config_files) table.loadYaml(f);  // names the file and line itself
-    bool seed_given = false;  // else navigate gives the planner the run's --seed (NavigateCommand)
     auto apply = [&](const std::string& k, const std::string& v, int line, const char* where) {
       if (isWorldKey(k) || !appliesTo(k, p)) return;
-      seed_given = seed_given || k == prefix + ".seed";
       try {
         table.set(k + "=" + v);
       } catch (const Error& err) {
@@ -216,6 +214,8 @@ std::vector<RunSettings> validateMatrix(const Experiment& e, const RunMatrix& m)
     }
     const nlohmann::json all = table.toJson();
     settings[r.index].planner = navigation::plannerSettings(all.contains(prefix) ? all[prefix] : nlohmann::json::object());
+    // A planner seed no config file or set gave: navigate gives it the run's --seed (NavigateCommand).
+    const bool seed_given = table.assigned(prefix + ".seed");
     for (auto& [k, v] : settings[r.index].planner)
       if (k == "seed" && !seed_given) v = "the run's seed";
     settings[r.index].max_frames = e.max_frames ? *e.max_frames : config.episode.max_frames;

@@ -214,6 +214,8 @@ std::vector<std::string> ParamTable::keys() const {
   return out;
 }
 
+bool ParamTable::assigned(const std::string& key) const { return assigned_.count(key) != 0; }
+
 bool ParamTable::has(const std::string& key) const { return find(key) != nullptr; }
 
 std::string ParamTable::value(const std::string& key) const {
@@ -307,6 +309,7 @@ bool ParamTable::parse(const Entry& e, const std::string& s, Value& out, std::st
 }
 
 void ParamTable::assign(const Entry& e, const Value& v) {
+  assigned_.insert(e.key);
   std::visit(
       [&v](auto* field) {
         using T = std::remove_pointer_t<decltype(field)>;

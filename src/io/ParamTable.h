@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <variant>
 #include <vector>
@@ -53,6 +54,8 @@ class ParamTable {
   // Keys in the order they were added.
   std::vector<std::string> keys() const;
   bool has(const std::string& key) const;
+  // set() or loadYaml() gave the key a value (whatever it is; the bound field's own default does not count).
+  bool assigned(const std::string& key) const;
   // The field's current value as listing() writes it (throws for an unknown key).
   std::string value(const std::string& key) const;
 
@@ -88,10 +91,11 @@ class ParamTable {
   static std::string expected(const Entry& e);
   // Parses text for the entry; on failure returns false and sets `what` ("expected a number, got 'abc'").
   static bool parse(const Entry& e, const std::string& text, Value& out, std::string& what);
-  static void assign(const Entry& e, const Value& v);
+  void assign(const Entry& e, const Value& v);
   static std::string text(const Entry& e);
 
   std::vector<Entry> entries_;
+  std::set<std::string> assigned_;  // keys a set() or loadYaml() gave a value
 };
 
 }  // namespace hitmap::io

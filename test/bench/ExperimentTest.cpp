@@ -131,6 +131,23 @@ TEST(ExperimentTest, ValidationGivesTheSettingsNavigateLogs) {
   EXPECT_DOUBLE_EQ(settings[r.index].frame_period_s, 0.5);
 }
 
+TEST(ExperimentTest, APlannerSeedFromAConfigFileIsLoggedAsGiven) {
+  // nbv's seed from a config file (the file applies to every planner of the experiment, so nbv alone), then from
+  // nowhere: navigate gives it the run's --seed.
+  writeFile("nbv_seed.yaml", "nbv:\n  seed: 7\n");
+  auto seedOf = [](const std::string& text) {
+    const Experiment e = loadExperiment(writeFile("seeded.yaml", text));
+    const RunMatrix m = expandMatrix(e);
+    const auto settings = validateMatrix(e, m);
+    for (const auto& [k, v] : settings.at(m.runs.at(0).index).planner)
+      if (k == "seed") return v;
+    return std::string("missing");
+  };
+  EXPECT_EQ(seedOf("name: seeded\nconfig: [nbv_seed.yaml]\nworlds: [scene:bugtrap]\nplanners: [nbv]\n"), "7");
+  EXPECT_EQ(seedOf("name: seeded\nworlds: [scene:bugtrap]\nplanners: [nbv]\n"), "the run's seed");
+  EXPECT_EQ(seedOf("name: seeded\nset: {nbv.seed: 9}\nworlds: [scene:bugtrap]\nplanners: [nbv]\n"), "9");
+}
+
 // Every experiment file shipped in experiments/ loads, expands and passes validation (planners.yaml did not load:
 // an unquoted "?" in a flow mapping is a YAML error, and its stage-1 world path was wrong). Loading checks that the
 // world files exist (../shared/data; skipped, saying so, without it).

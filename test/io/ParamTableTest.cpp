@@ -294,6 +294,22 @@ TEST(ParamTable, YamlErrorsNameFileLineAndKey) {
   EXPECT_EQ(x.f.size_m, 5.0);
 }
 
+TEST(ParamTable, AssignedNamesTheKeysASetOrAFileGave) {
+  ScratchDir dir;
+  Table x;
+  EXPECT_FALSE(x.t.assigned("elevation.size_m"));  // its default is no assignment
+  x.t.set("elevation.size_m=5");                   // the default's value, given all the same
+  EXPECT_TRUE(x.t.assigned("elevation.size_m"));
+  x.t.loadYaml(dir.write("a.yaml", "traversability: {radius_cells: 3}\n"));
+  EXPECT_TRUE(x.t.assigned("traversability.radius_cells"));
+  // A failed set or file assigns nothing.
+  EXPECT_THROW(x.t.set("elevation.resolution_m=abc"), hitmap::Error);
+  EXPECT_THROW(x.t.loadYaml(dir.write("b.yaml", "sensor: lidar\nelevation: {max_points: -1}\n")), hitmap::Error);
+  EXPECT_FALSE(x.t.assigned("elevation.resolution_m"));
+  EXPECT_FALSE(x.t.assigned("sensor"));
+  EXPECT_FALSE(x.t.assigned("no.such.key"));
+}
+
 TEST(ParamTable, ListingReadsBackToTheSameValues) {
   ScratchDir dir;
   Table a;
