@@ -98,10 +98,10 @@ class HiTMap {
 
   // Builds and returns the planning graph (live roadmap + current submap + neighbours + submaps in the window).
   const topology::LocalArea& localArea();
-  // Submaps every localArea() must merge until set again (LocalArea::build's pinned): a planner whose route leads
-  // beyond the local area pins the submap the route continues into.
-  void setPinnedSubmaps(std::vector<int> ids) { pinned_submaps_ = std::move(ids); }
-  const std::vector<int>& pinnedSubmaps() const { return pinned_submaps_; }
+  // Submaps every localArea() merges in place of its last ones when its cap is reached, until set again
+  // (LocalArea::build's pinned): a planner whose route leads beyond the local area pins the submap the route
+  // continues into.
+  void setPinnedSubmaps(const std::vector<int>& ids) { pinned_submaps_ = ids; }
 
   HiTMapMemory memory() const;
 

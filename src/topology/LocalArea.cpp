@@ -11,6 +11,13 @@
 
 namespace hitmap::topology {
 
+namespace {
+// The searches' node mask (nullptr: none; nodes past its end are not avoided).
+bool isAvoided(const std::vector<std::uint8_t>* avoid, std::uint32_t v) {
+  return avoid != nullptr && v < avoid->size() && (*avoid)[v] != 0;
+}
+}  // namespace
+
 LocalArea::LocalArea(const Params& params) : params_(params) {
   if (params.hops < 0) throw Error("LocalArea: hops must be >= 0, got " + std::to_string(params.hops));
   if (params.max_submaps < 0) throw Error("LocalArea: max_submaps must be >= 0, got " + std::to_string(params.max_submaps));
@@ -239,7 +246,6 @@ std::vector<std::uint32_t> LocalArea::shortestPath(const std::vector<Start>& sta
                                                    double* length_m, const std::vector<std::uint8_t>* avoid) const {
   std::vector<std::uint32_t> path;
   if (goal >= nodes_.size()) return path;
-  auto avoided = [avoid](std::uint32_t v) { return avoid != nullptr && v < avoid->size() && (*avoid)[v] != 0; };
   const std::size_t n = nodes_.size();
   std::vector<double> g(n, std::numeric_limits<double>::infinity());
   std::vector<std::uint32_t> parent(n, std::numeric_limits<std::uint32_t>::max());
@@ -249,7 +255,7 @@ std::vector<std::uint32_t> LocalArea::shortestPath(const std::vector<Start>& sta
   auto h = [&](std::uint32_t v) { return (nodes_[v].position_O - nodes_[goal].position_O).norm(); };
   constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   for (const Start& s : starts)
-    if (s.node < n && s.cost_m < g[s.node] && !avoided(s.node)) {
+    if (s.node < n && s.cost_m < g[s.node] && !isAvoided(avoid, s.node)) {
       g[s.node] = s.cost_m;
       open.push({s.cost_m + h(s.node), s.node});
     }
@@ -263,7 +269,7 @@ std::vector<std::uint32_t> LocalArea::shortestPath(const std::vector<Start>& sta
       const LocalAreaEdge& edge = edges_[*e];
       const std::uint32_t w = edge.a == v ? edge.b : edge.a;
       const double cost = g[v] + edge.length_m;
-      if (cost < g[w] && !avoided(w)) {
+      if (cost < g[w] && !isAvoided(avoid, w)) {
         g[w] = cost;
         parent[w] = v;
         open.push({cost + h(w), w});
@@ -290,17 +296,16 @@ bool LocalArea::hasSubmap(int id) const {
 
 void LocalArea::costsFrom(const std::vector<Start>& starts, std::vector<double>& cost,
                           const std::vector<std::uint8_t>* avoid) const {
-  auto avoided = [avoid](std::uint32_t v) { return avoid != nullptr && v < avoid->size() && (*avoid)[v] != 0; };
   std::vector<std::pair<std::uint32_t, double>> from;
   for (const Start& s : starts)
-    if (!avoided(s.node)) from.emplace_back(s.node, s.cost_m);
+    if (!isAvoided(avoid, s.node)) from.emplace_back(s.node, s.cost_m);
   dijkstra(
       nodes_.size(), from,
       [&](std::uint32_t v, const auto& relax) {
         for (const std::uint32_t* e = incidentBegin(v); e != incidentEnd(v); ++e) {
           const LocalAreaEdge& edge = edges_[*e];
           const std::uint32_t w = edge.a == v ? edge.b : edge.a;
-          if (!avoided(w)) relax(w, edge.length_m);
+          if (!isAvoided(avoid, w)) relax(w, edge.length_m);
         }
       },
       cost);

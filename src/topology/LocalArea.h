@@ -62,9 +62,8 @@ class LocalArea {
     // At most this many submaps in all (0: no limit): the current one, its neighbours by hop count, newest first,
     // then the window's, newest first (pinned ones, see build(), in the last places). A place driven past on every
     // lap of a patrol lies in a submap of every lap, and each lap's loop closure makes it a neighbour: without a
-    // cap the local area grows with the laps. The
-    // newest hold what the robot last saw there; the older ones were merged, and their frontiers cleared, on the
-    // laps before, and the component graph still routes through them.
+    // cap the local area grows with the laps. The newest hold what the robot last saw there; the older ones were
+    // merged, and their frontiers cleared, on the laps before, and the component graph still routes through them.
     int max_submaps = 12;
   };
 
