@@ -10,7 +10,9 @@
 // 3. Per query one Benchmark (HiTMapBacktrace and the OMPL planners, --runs each, --time each): one log per
 //    query in DIR, its first line fixed (OMPL 1.5.2 writes an empty version, DESIGN 7).
 // 4. Direct timing (unless --no-direct-timing): per query and planner, --runs solves timed around solve() alone
-//    (SolveTiming: no termination-condition or progress thread), on the same SpaceInformation and queries.
+//    (SolveTiming: no termination-condition or progress thread), on the same SpaceInformation and queries, after
+//    --warmup untimed solves (the first few solves of a fresh planner run 2-3x slower while caches and branch
+//    predictors settle, for HiTMapBacktrace's 10 us as for RRT's 100 us).
 //    Benchmark's per-run threads cost 0.1-1 ms, more than HiTMapBacktrace's whole solve, so its "time" column
 //    measures the harness; these numbers are the planners' own.
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
@@ -57,7 +59,7 @@ const char* kQueryBenchUsage =
     "usage: hitmap query-bench --world WORLD [--config FILE.yaml]... [--set key=value]...\n"
     "                          --planners hitmap,PRM,RRT,... [--checker grid|fcl] [--time S] [--runs N]\n"
     "                          [--queries N] [--seed N] [--frames N] [--keep-edge-checks] [--progress-period S]\n"
-    "                          [--no-direct-timing] --out DIR\n"
+    "                          [--no-direct-timing] [--warmup N] --out DIR\n"
     "Explores the world first (one hitmap episode from its default start to its default goal, at most --frames\n"
     "frames, default 1500), then benchmarks point-to-point queries in the explored map: --queries (default 5)\n"
     "seeded start/goal pairs among known free cells that HiTMap's roadmap connects, each run --runs times\n"
@@ -73,6 +75,8 @@ const char* kQueryBenchUsage =
     "              solve): a fresh problem, clear() and setup() outside the timer, a time limit that starts no\n"
     "              thread; every planner but RRTstar stops at its first solution (path length with an infinite\n"
     "              cost threshold, or an exact solution in the problem); RRTstar runs --time (the length reference)\n"
+    "  --warmup    untimed solves before the timed ones, per query and planner but RRTstar (default 3): a fresh\n"
+    "              planner's first solves run 2-3x slower while the caches settle\n"
     "Writes DIR/query_<k>.log (OMPL benchmark logs: ompl_benchmark_statistics DIR/*.log -d DIR/q.db) and\n"
     "DIR/query_bench.json, and prints that JSON as the last stdout line: per planner the median time to the\n"
     "first solution, the exact success rate, median path lengths, and HiTMapBacktrace's ratios against\n"
@@ -87,6 +91,8 @@ struct QueryParams {
   int connection_k = 5;              // HiTMapBacktrace
   double connection_radius_m = 1.0;  // HiTMapBacktrace
   int landmarks = 8;                 // HiTMapBacktrace: ALT landmarks (0: Euclidean heuristic only)
+  int active_landmarks = 4;          // HiTMapBacktrace: of those, how many each search uses (0: all)
+  bool shorten = true;               // HiTMapBacktrace: the graph path shortened by line of sight
   int attempts_per_query = 200;      // pairs drawn per query wanted before giving up
 };
 
@@ -280,6 +286,10 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
   HITMAP_PARAM(table, "query", query, connection_k, "HiTMapBacktrace: nodes a start or goal joins (at most)");
   HITMAP_PARAM(table, "query", query, connection_radius_m, "HiTMapBacktrace: how far a start or goal joins nodes");
   HITMAP_PARAM(table, "query", query, landmarks, "HiTMapBacktrace: ALT landmarks of its A* (0: Euclidean only)");
+  HITMAP_PARAM(table, "query", query, active_landmarks,
+               "HiTMapBacktrace: the landmarks each search uses, those bounding its start best (0: all)");
+  HITMAP_PARAM(table, "query", query, shorten,
+               "HiTMapBacktrace: shorten the graph path by line of sight on the benchmark's SpaceInformation");
   HITMAP_PARAM(table, "query", query, attempts_per_query, "pairs drawn per query wanted before giving up");
   if (args.has("--help")) {
     std::cout << kQueryBenchUsage
@@ -288,7 +298,8 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
     return 0;
   }
   args.requireKnown({"--world", "--config", "--set", "--planners", "--checker", "--time", "--runs", "--queries",
-                     "--seed", "--frames", "--keep-edge-checks", "--progress-period", "--no-direct-timing", "--out"});
+                     "--seed", "--frames", "--keep-edge-checks", "--progress-period", "--no-direct-timing", "--warmup",
+                     "--out"});
   if (!args.positionals().empty())
     throw UsageError("unexpected argument '" + args.positionals()[0] + "' (hitmap query-bench --help)");
   const std::string uri = args.require("--world");
@@ -301,6 +312,7 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
   const bool keep_edge_checks = args.has("--keep-edge-checks");
   const double progress_period_s = args.getPositive("--progress-period", kProgressPeriodS);
   const bool direct_timing = !args.has("--no-direct-timing");
+  const long warmup = args.getInteger("--warmup", 3, 0);
 
   // Planner names: hitmap and OMPL's, checked before anything runs.
   std::vector<std::string> names;  // as benchmarked: HiTMapBacktrace or the OMPL class name
@@ -327,6 +339,7 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
   if (!(query.min_distance_m >= 0.0)) throw Error("query.min_distance_m must be >= 0");
   if (query.attempts_per_query < 1) throw Error("query.attempts_per_query must be >= 1");
   if (query.landmarks < 0) throw Error("query.landmarks must be >= 0");
+  if (query.active_landmarks < 0) throw Error("query.active_landmarks must be >= 0");
 
   // Every OMPL RNG created from here on takes its seed from this one, in creation order (single thread).
   ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(Rng::derive(seed, 0) & 0x7fffffffu));
@@ -362,6 +375,8 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
     p->setConnectionRadius(query.connection_radius_m);
     p->setKeepEdgeChecks(keep);
     if (query.landmarks != p->getLandmarks()) p->setLandmarks(query.landmarks);
+    p->setActiveLandmarks(query.active_landmarks);
+    p->setShorten(query.shorten);
     return p;
   };
 
@@ -459,6 +474,8 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
         const ob::PlannerPtr planner =
             n == "HiTMapBacktrace" ? makeBacktrace(keep_edge_checks) : planners::makeOmplPlanner(n, si);
         DirectStats& d = direct[k][n];
+        for (long r = 0; tp.first_solution && r < warmup; ++r)
+          timing.run(*planner, queries[k].start, queries[k].goal, 0.5 * grid->grid.resolution_m);
         for (long r = 0; r < runs; ++r) {
           const planners::SolveTiming::Run run =
               timing.run(*planner, queries[k].start, queries[k].goal, 0.5 * grid->grid.resolution_m);
@@ -588,6 +605,7 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
       {"runs", runs},
       {"keep_edge_checks", keep_edge_checks},
       {"direct_timing", direct_timing},
+      {"warmup", direct_timing ? warmup : 0},
       {"progress_period_s", progress_period_s},
       {"queries_wanted", wanted},
       {"queries", query_list},

@@ -27,6 +27,14 @@ constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kDefaultLandmarks = 8;
 constexpr double kMaxIndexCellsPerSide = 1024.0;  // a wider graph gets coarser cells, not a huge index
+// The footprint (shortenPath's free check that costs no motion check): the cells, one lattice spacing wide, that
+// hold a node with all eight lattice neighbours - a node a lattice step or more inside the free space the roadmap
+// covers. With every node's cell (1.5 spacings wide, so that a rotated lattice leaves no hole) more than one
+// shortcut in two that it let through crossed the robot's margin at a wall (bug trap, grid and FCL checkers): each
+// such try costs a motion check, and with FCL a long motion's check costs about as much as the path's edges'.
+constexpr double kFootprintCellsPerSpacing = 1.0;
+constexpr double kMaxFootprintCellsPerSide = 4096.0;
+constexpr std::uint32_t kFootprintMinDegree = 8;
 
 using HeapItem = std::pair<double, std::uint32_t>;
 void heapPush(std::vector<HeapItem>& heap, double key, std::uint32_t v) {
@@ -38,6 +46,19 @@ HeapItem heapPop(std::vector<HeapItem>& heap) {
   const HeapItem top = heap.back();
   heap.pop_back();
   return top;
+}
+
+template <class Item>
+void openPush(std::vector<Item>& open, const Item& item) {
+  open.push_back(item);
+  std::push_heap(open.begin(), open.end(), std::greater<Item>());
+}
+template <class Item>
+std::uint32_t openPop(std::vector<Item>& open) {
+  std::pop_heap(open.begin(), open.end(), std::greater<Item>());
+  const std::uint32_t v = open.back().v;
+  open.pop_back();
+  return v;
 }
 
 }  // namespace
@@ -73,6 +94,9 @@ HiTMapBacktrace::HiTMapBacktrace(const ob::SpaceInformationPtr& si, RoadmapGraph
   declareParam<bool>("keep_edge_checks", this, &HiTMapBacktrace::setKeepEdgeChecks, &HiTMapBacktrace::getKeepEdgeChecks,
                      "0,1");
   declareParam<int>("landmarks", this, &HiTMapBacktrace::setLandmarks, &HiTMapBacktrace::getLandmarks, "0:64");
+  declareParam<bool>("shorten", this, &HiTMapBacktrace::setShorten, &HiTMapBacktrace::getShorten, "0,1");
+  declareParam<int>("active_landmarks", this, &HiTMapBacktrace::setActiveLandmarks,
+                    &HiTMapBacktrace::getActiveLandmarks, "0:64");
 
   // Adjacency (CSR, both directions of every edge) and one state per node, owned for the planner's life.
   offsets_.assign(n + 1, 0);
@@ -95,13 +119,9 @@ HiTMapBacktrace::HiTMapBacktrace(const ob::SpaceInformationPtr& si, RoadmapGraph
     states_.push_back(s);
   }
   edge_state_.assign(graph_.edges.size(), 0);
-  g_.assign(n + 1, kInf);
-  h_.assign(n + 1, 0.0);
-  parent_.assign(n + 1, kNone);
-  parent_edge_.assign(n + 1, kNone);
-  stamp_.assign(n + 1, 0);
-  closed_.assign(n + 1, 0);
+  search_.assign(n + 1, SearchNode{});
   buildIndex(connection_radius_m_);
+  buildFootprint();
   setLandmarks(kDefaultLandmarks);
 }
 
@@ -189,6 +209,59 @@ void HiTMapBacktrace::visitNear(const Vec2& p, double radius_m,
   std::sort(out.begin(), out.end());
 }
 
+void HiTMapBacktrace::buildFootprint() {
+  footprint_.clear();
+  footprint_nx_ = footprint_ny_ = 0;
+  const auto n = static_cast<std::uint32_t>(graph_.nodes.size());
+  if (n == 0) return;
+  // The lattice spacing: the median over nodes of their shortest edge (a lattice's straight edges).
+  std::vector<double> shortest(n, kInf);
+  for (const auto& e : graph_.edges) {
+    shortest[e.a] = std::min(shortest[e.a], e.length_m);
+    shortest[e.b] = std::min(shortest[e.b], e.length_m);
+  }
+  shortest.erase(
+      std::remove_if(shortest.begin(), shortest.end(), [](double d) { return !(d > 0.0) || !std::isfinite(d); }),
+      shortest.end());
+  double spacing = 1.0;
+  if (!shortest.empty()) {
+    std::nth_element(shortest.begin(), shortest.begin() + shortest.size() / 2, shortest.end());
+    spacing = shortest[shortest.size() / 2];
+  }
+  Vec2 lo = graph_.nodes[0], hi = graph_.nodes[0];
+  for (const Vec2& p : graph_.nodes) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double extent = std::max(hi.x() - lo.x(), hi.y() - lo.y());
+  footprint_cell_m_ = std::max(kFootprintCellsPerSpacing * spacing, extent / kMaxFootprintCellsPerSide);
+  footprint_origin_ = lo - Vec2(footprint_cell_m_, footprint_cell_m_);
+  footprint_nx_ = static_cast<int>((hi.x() - footprint_origin_.x()) / footprint_cell_m_) + 2;
+  footprint_ny_ = static_cast<int>((hi.y() - footprint_origin_.y()) / footprint_cell_m_) + 2;
+  footprint_.assign(static_cast<std::size_t>(footprint_nx_) * static_cast<std::size_t>(footprint_ny_), 0);
+  for (std::uint32_t v = 0; v < n; ++v) {
+    if (offsets_[v + 1] - offsets_[v] < kFootprintMinDegree) continue;
+    const Vec2& p = graph_.nodes[v];
+    const int ix = static_cast<int>((p.x() - footprint_origin_.x()) / footprint_cell_m_);
+    const int iy = static_cast<int>((p.y() - footprint_origin_.y()) / footprint_cell_m_);
+    footprint_[footprintCell(ix, iy)] = 1;
+  }
+}
+
+bool HiTMapBacktrace::inFootprint(const Vec2& a, const Vec2& b) const {
+  if (footprint_nx_ == 0) return false;
+  const double length = (b - a).norm();
+  const int steps = std::max(1, static_cast<int>(std::ceil(2.0 * length / footprint_cell_m_)));
+  for (int k = 0; k <= steps; ++k) {
+    const Vec2 p = a + (b - a) * (static_cast<double>(k) / steps);
+    const double fx = std::floor((p.x() - footprint_origin_.x()) / footprint_cell_m_);
+    const double fy = std::floor((p.y() - footprint_origin_.y()) / footprint_cell_m_);
+    if (fx < 0.0 || fy < 0.0 || fx >= footprint_nx_ || fy >= footprint_ny_) return false;
+    if (!footprint_[footprintCell(static_cast<int>(fx), static_cast<int>(fy))]) return false;
+  }
+  return true;
+}
+
 std::vector<std::pair<double, std::uint32_t>> HiTMapBacktrace::nodesWithin(const Vec2& p, double radius_m) const {
   std::vector<std::pair<double, std::uint32_t>> out;
   visitNear(p, radius_m, out);
@@ -272,6 +345,11 @@ void HiTMapBacktrace::setLandmarks(int count) {
     for (std::uint32_t v = 0; v < n; ++v) landmark_dist_[v * L + l] = by_landmark[l * n + v];
 }
 
+void HiTMapBacktrace::setActiveLandmarks(int count) {
+  if (count < 0) throw Error("HiTMapBacktrace: active_landmarks must be >= 0, got " + std::to_string(count));
+  active_landmarks_ = count;
+}
+
 void HiTMapBacktrace::connect(const ob::State* s, std::vector<Link>& links) {
   links.clear();
   visitNear(state_spaces::positionOf(s), connection_radius_m_, near_);
@@ -304,7 +382,7 @@ bool HiTMapBacktrace::search(const std::vector<Link>& from, const std::vector<Li
   const bool exact = !to.empty();
   const std::size_t L = landmarks_.size();
   if (++search_stamp_ == 0) {  // wrapped: every stamp is stale
-    std::fill(stamp_.begin(), stamp_.end(), 0);
+    for (SearchNode& sn : search_) sn.stamp = 0;
     search_stamp_ = 1;
   }
   // Lower bound on the way from v to the goal: the larger of the straight distance and, per landmark l, the
@@ -321,41 +399,58 @@ bool HiTMapBacktrace::search(const std::vector<Link>& from, const std::vector<Li
       alt_b_[k] = std::max(alt_b_[k], dt[k] - l.length_m);
     }
   }
+  // The landmarks that bound the start's links best (ALT's per-query selection, Goldberg and Harrelson 2005):
+  // the others seldom raise the bound on the way, and each costs two comparisons per node touched.
+  active_.clear();
+  if (exact && L > 0 && !from.empty()) {
+    const double* ds = landmark_dist_.data() + static_cast<std::size_t>(from.front().node) * L;
+    ranked_.clear();
+    for (std::size_t k = 0; k < L; ++k) {
+      const double b = std::max(alt_a_[k] - ds[k], ds[k] - alt_b_[k]);
+      ranked_.emplace_back(std::isnan(b) ? -kInf : b, static_cast<std::uint32_t>(k));
+    }
+    const std::size_t keep = active_landmarks_ > 0 ? std::min<std::size_t>(L, active_landmarks_) : L;
+    std::partial_sort(ranked_.begin(), ranked_.begin() + keep, ranked_.end(), std::greater<HeapItem>());
+    for (std::size_t i = 0; i < keep; ++i) active_.push_back(ranked_[i].second);
+  }
   auto heuristic = [&](std::uint32_t v) {
     if (!exact || v == goal) return 0.0;
     double h = (graph_.nodes[v] - goal_O).norm();
     const double* dv = landmark_dist_.data() + static_cast<std::size_t>(v) * L;
-    for (std::size_t k = 0; k < L; ++k) {
+    for (const std::uint32_t k : active_) {
       h = std::max(h, alt_a_[k] - dv[k]);
       h = std::max(h, dv[k] - alt_b_[k]);
     }
     return h;
   };
-  auto touch = [&](std::uint32_t v) {
-    if (stamp_[v] == search_stamp_) return;
-    stamp_[v] = search_stamp_;
-    g_[v] = kInf;
-    parent_[v] = kNone;
-    parent_edge_[v] = kNone;
-    closed_[v] = 0;
-    h_[v] = heuristic(v);
+  auto touch = [&](std::uint32_t v) -> SearchNode& {
+    SearchNode& sn = search_[v];
+    if (sn.stamp == search_stamp_) return sn;
+    sn.stamp = search_stamp_;
+    sn.g = kInf;
+    sn.parent = kNone;
+    sn.parent_edge = kNone;
+    sn.closed = 0;
+    sn.h = heuristic(v);
+    return sn;
   };
-  heap_.clear();
+  open_.clear();
   for (const Link& l : from) {
-    touch(l.node);
-    if (l.length_m < g_[l.node] && std::isfinite(h_[l.node])) {
-      g_[l.node] = l.length_m;
-      heapPush(heap_, g_[l.node] + h_[l.node], l.node);
+    SearchNode& sn = touch(l.node);
+    if (l.length_m < sn.g && std::isfinite(sn.h)) {
+      sn.g = l.length_m;
+      openPush(open_, Open{sn.g + sn.h, sn.h, l.node});
     }
   }
-  touch(goal);
+  SearchNode& goal_node = touch(goal);
   std::uint32_t best = kNone;  // approximation: the closed node nearest to the goal
   double best_d = kInf;
   std::size_t popped = 0;
-  while (!heap_.empty()) {
-    const std::uint32_t v = heapPop(heap_).second;
-    if (closed_[v]) continue;
-    closed_[v] = 1;
+  while (!open_.empty()) {
+    const std::uint32_t v = openPop(open_);
+    SearchNode& sv = search_[v];
+    if (sv.closed) continue;
+    sv.closed = 1;
     if (v == goal) break;
     ++nodes_expanded_;
     if ((++popped & 255u) == 0 && ptc) return false;
@@ -367,33 +462,33 @@ bool HiTMapBacktrace::search(const std::vector<Link>& from, const std::vector<Li
       }
     } else {
       for (const Link& l : to)
-        if (l.node == v && g_[v] + l.length_m < g_[goal]) {
-          g_[goal] = g_[v] + l.length_m;
-          parent_[goal] = v;
-          heapPush(heap_, g_[goal], goal);
+        if (l.node == v && sv.g + l.length_m < goal_node.g) {
+          goal_node.g = sv.g + l.length_m;
+          goal_node.parent = v;
+          openPush(open_, Open{goal_node.g, 0.0, goal});
         }
     }
     for (std::uint32_t k = offsets_[v]; k < offsets_[v + 1]; ++k) {
       const Arc& a = arcs_[k];
       if (edge_state_[a.edge] == 2) continue;
-      touch(a.to);
-      if (closed_[a.to]) continue;
-      const double gw = g_[v] + a.length_m;
-      if (gw < g_[a.to] && std::isfinite(h_[a.to])) {
-        g_[a.to] = gw;
-        parent_[a.to] = v;
-        parent_edge_[a.to] = a.edge;
-        heapPush(heap_, gw + h_[a.to], a.to);
+      SearchNode& sw = touch(a.to);
+      if (sw.closed) continue;
+      const double gw = sv.g + a.length_m;
+      if (gw < sw.g && std::isfinite(sw.h)) {
+        sw.g = gw;
+        sw.parent = v;
+        sw.parent_edge = a.edge;
+        openPush(open_, Open{gw + sw.h, sw.h, a.to});
       }
     }
   }
-  const std::uint32_t end = exact ? (closed_[goal] ? parent_[goal] : kNone) : best;
+  const std::uint32_t end = exact ? (goal_node.closed ? goal_node.parent : kNone) : best;
   nodes_out.clear();
   edges_out.clear();
   if (end == kNone) return false;
-  for (std::uint32_t v = end; v != kNone; v = parent_[v]) {
+  for (std::uint32_t v = end; v != kNone; v = search_[v].parent) {
     nodes_out.push_back(v);
-    if (parent_edge_[v] != kNone) edges_out.push_back(parent_edge_[v]);
+    if (search_[v].parent_edge != kNone) edges_out.push_back(search_[v].parent_edge);
   }
   std::reverse(nodes_out.begin(), nodes_out.end());
   std::reverse(edges_out.begin(), edges_out.end());
@@ -449,18 +544,27 @@ ob::PlannerStatus HiTMapBacktrace::solve(const ob::PlannerTerminationCondition& 
     return finish(ob::PlannerStatus::TIMEOUT);
   }
 
+  // The path's states: start, the graph path's nodes, the goal (to_goal) - or, shortened, the states kept.
   auto pathOf = [&](const std::vector<std::uint32_t>& ids, bool to_goal) {
     auto path = std::make_shared<og::PathGeometric>(si_);
+    if (shorten_ && !ids.empty()) {
+      for (const ob::State* s : kept_) path->append(s);
+      return path;
+    }
     path->append(start);
     for (std::uint32_t id : ids) path->append(states_[id]);
     if (to_goal) path->append(goal);
     return path;
   };
-  // Lazy edge checks along a found path: true when one is refused (it is out of the graph now).
-  auto refusedOnPath = [&]() {
+  // The found path's edges checked (lazily) or the path shortened: true when an edge it needs is refused (it is
+  // out of the graph now).
+  auto refusedOnPath = [&](bool to_goal) {
     bool refused = false;
-    for (const std::uint32_t e : edge_ids_)
-      if (!edgeValid(e)) refused = true;
+    if (shorten_)
+      refused = !shortenPath(start, to_goal ? goal : nullptr);
+    else
+      for (const std::uint32_t e : edge_ids_)
+        if (!edgeValid(e)) refused = true;
     lap(edges_s_);
     return refused;
   };
@@ -472,7 +576,7 @@ ob::PlannerStatus HiTMapBacktrace::solve(const ob::PlannerTerminationCondition& 
     const bool found = search(from_, to_, ptc, goal_O, ids_, edge_ids_);
     lap(search_s_);
     if (!found) break;
-    if (!refusedOnPath()) break;
+    if (!refusedOnPath(true)) break;
     ids_.clear();  // search again without the refused edge
   }
   if (!ids_.empty() || direct) {
@@ -489,13 +593,60 @@ ob::PlannerStatus HiTMapBacktrace::solve(const ob::PlannerTerminationCondition& 
     const bool found = search(from_, {}, ptc, goal_O, ids_, edge_ids_);
     lap(search_s_);
     if (!found) return finish(ob::PlannerStatus::TIMEOUT);
-    if (!refusedOnPath()) break;
+    if (!refusedOnPath(false)) break;
   }
   auto path = pathOf(ids_, false);
   double difference = 0.0;
   pdef_->getGoal()->isSatisfied(path->getState(path->getStateCount() - 1), &difference);
   pdef_->addSolutionPath(path, true, difference, getName());
   return finish(ob::PlannerStatus::APPROXIMATE_SOLUTION);
+}
+
+bool HiTMapBacktrace::shortenPath(const ob::State* start, const ob::State* goal) {
+  // seq_: start, the path's nodes, the goal. seq_[0] -> seq_[1] is a start link and the last step a goal link
+  // (both checked when made); seq_[k] -> seq_[k + 1] in between is edge_ids_[k - 1].
+  seq_.clear();
+  seq_.push_back(start);
+  for (const std::uint32_t id : ids_) seq_.push_back(states_[id]);
+  if (goal != nullptr) seq_.push_back(goal);
+  const std::size_t last = seq_.size() - 1;
+  auto stepValid = [&](std::size_t a) {
+    if (a == 0 || (goal != nullptr && a + 1 == last)) return true;
+    return edgeValid(edge_ids_[a - 1]);
+  };
+  auto reaches = [&](std::size_t a, std::size_t j) {
+    ++motions_checked_;
+    return si_->checkMotion(seq_[a], seq_[j]);
+  };
+  // A motion worth checking: it stays in the roadmap's footprint (free space the roadmap covers; no check).
+  auto covered = [&](std::size_t a, std::size_t j) {
+    return inFootprint(state_spaces::positionOf(seq_[a]), state_spaces::positionOf(seq_[j]));
+  };
+  kept_.assign(1, start);
+  std::size_t a = 0;
+  while (a < last) {
+    // lo: covered from a (a + 1: by its link or edge, checked below); hi: not covered (last + 1: none found).
+    // Strides 2, 4, 8, ... then halving between.
+    std::size_t lo = a + 1, hi = last + 1;
+    for (std::size_t stride = 2; lo < last; stride *= 2) {
+      const std::size_t j = std::min(a + stride, last);
+      if (!covered(a, j)) {
+        hi = j;
+        break;
+      }
+      lo = j;
+    }
+    while (hi <= last && hi - lo > 1) {
+      const std::size_t mid = lo + (hi - lo) / 2;
+      (covered(a, mid) ? lo : hi) = mid;
+    }
+    // Confirmed on the SpaceInformation, halving the way back to a + 1 where it is not valid.
+    while (lo > a + 1 && !reaches(a, lo)) lo = a + 1 + (lo - a - 1) / 2;
+    if (lo == a + 1 && !stepValid(a)) return false;
+    kept_.push_back(seq_[lo]);
+    a = lo;
+  }
+  return true;
 }
 
 void HiTMapBacktrace::getPlannerData(ob::PlannerData& data) const {

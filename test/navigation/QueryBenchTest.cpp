@@ -135,6 +135,7 @@ TEST(QueryBench, ShortRunOnBugtrapWritesLogsWhereHiTMapSolvesEveryQuery) {
   EXPECT_DOUBLE_EQ(h["success_rate"].get<double>(), 1.0);
   EXPECT_GE(h["length_m_median"].get<double>(), 2.0);  // at least the straight distance of a query
   EXPECT_EQ(j["keep_edge_checks"], false);
+  EXPECT_EQ(j["warmup"], 3);  // untimed solves before the direct timing's
   EXPECT_DOUBLE_EQ(j["progress_period_s"].get<double>(), 0.01);
   // Its time inside solve() is part of the run's time; the rest is Benchmark's.
   EXPECT_GT(h["solve_s_median"].get<double>(), 0.0);
@@ -187,13 +188,14 @@ TEST(QueryBench, ShortRunOnBugtrapWritesLogsWhereHiTMapSolvesEveryQuery) {
 
 // --keep-edge-checks: the first run of a query checks the path's edges, the later runs only the start and goal
 // connections (at most query.connection_k = 5 each, plus the direct motion); the path stays the same and correct.
-// (Without it every run checks as much as the first: the test above.)
+// (Without it every run checks as much as the first: the test above.) The graph path itself (query.shorten off):
+// shortening checks a motion per segment it keeps, between nodes that are no edge, which no roadmap keeps.
 TEST(QueryBench, KeptEdgeChecksAreNotCheckedAgainInLaterRuns) {
   SCOPED_TRACE("seed 3");
   const auto out = scratchDir() / "keep";
   const auto r = runHitmap({"query-bench", "--world", "scene:bugtrap", "--planners", "hitmap", "--runs", "3",
-                            "--queries", "2", "--seed", "3", "--frames", "300", "--keep-edge-checks", "--out",
-                            out.string()});
+                            "--queries", "2", "--seed", "3", "--frames", "300", "--keep-edge-checks", "--set",
+                            "query.shorten=false", "--out", out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json j = json::parse(r.lastLine());
   EXPECT_EQ(j["keep_edge_checks"], true);
@@ -228,6 +230,11 @@ TEST(QueryBench, BadInputExitsTwoWithOneLine) {
   expectRefused({"query-bench", "--world", "scene:bugtrap", "--planners", "hitmap", "--progress-period", "0", "--out",
                  out},
                 "--progress-period");
+  expectRefused({"query-bench", "--world", "scene:bugtrap", "--planners", "hitmap", "--warmup", "-1", "--out", out},
+                "--warmup");
+  expectRefused({"query-bench", "--world", "scene:bugtrap", "--planners", "hitmap", "--set",
+                 "query.active_landmarks=-2", "--out", out},
+                "query.active_landmarks");
 }
 
 // The exploration planner ompl:<Name> (OmplReplanner) in an episode: it re-plans every frame on its own global

@@ -1,9 +1,11 @@
 // HiTMapBacktrace (an ompl::base::Planner over HiTMap's roadmap) on a hand-made map and graph: a 4 x 4 m room
 // at 0.1 m split by a wall (x 1.9-2.1 m, y 0-3 m) with a gap above it; the graph goes around the wall, plus one
 // shortcut edge straight through it that the lazy edge check must refuse. The expected paths and lengths are
-// worked out by hand. On seeded random graphs in the same room: the spatial index against a scan of all nodes,
-// and the returned path against a brute-force Dijkstra over the edges the motion validator accepts (with and
-// without ALT landmarks). Also the OMPL planner factory and the registry's ompl:<Name> entries.
+// worked out by hand. Shortening by line of sight on a 0.3 m lattice in the same room (the sparse graph has no
+// footprint and keeps its path). On seeded random graphs in the same room: the spatial index against a scan of all
+// nodes, and the returned path against a brute-force Dijkstra over the edges the motion validator accepts (with
+// and without ALT landmarks, all of them or the four that bound the start best), the shortened path no longer.
+// Also the OMPL planner factory and the registry's ompl:<Name> entries.
 #include "hitmap/planners/ompl_query/HiTMapBacktrace.h"
 
 #include <gtest/gtest.h>
@@ -93,6 +95,8 @@ TEST(HiTMapBacktrace, FindsTheGraphsShortestValidPath) {
   const auto si = wallRoom();
   const RoadmapGraph g = aroundTheWall();
   HiTMapBacktrace planner(si, g);
+  planner.params().setParam("shorten", "0");  // the graph path itself
+  EXPECT_FALSE(planner.getShorten());
   const Outcome r = solve(planner, si, Vec2(1.0, 0.5), Vec2(3.0, 0.5));
   ASSERT_EQ(r.status, ob::PlannerStatus::EXACT_SOLUTION);
   EXPECT_FALSE(r.pdef->hasApproximateSolution());
@@ -260,10 +264,13 @@ TEST(HiTMapBacktrace, ReturnsTheShortestPathOverTheEdgesTheValidatorAccepts) {
   hitmap::Rng rng(seed);
   const auto si = wallRoom();
   const RoadmapGraph g = randomGraph(rng, 250, 0.5);
-  HiTMapBacktrace with_landmarks(si, g), euclid_only(si, g);
+  HiTMapBacktrace with_landmarks(si, g), all_landmarks(si, g), euclid_only(si, g), shortened(si, g);
+  all_landmarks.setActiveLandmarks(0);
   euclid_only.setLandmarks(0);
+  for (HiTMapBacktrace* planner : {&with_landmarks, &all_landmarks, &euclid_only}) planner->setShorten(false);
   const Adjacency adj = validAdjacency(si, g);
   EXPECT_EQ(with_landmarks.getLandmarks(), 8);
+  EXPECT_EQ(with_landmarks.getActiveLandmarks(), 4);
   int compared = 0;
   for (int q = 0; q < 60; ++q) {
     Vec2 a, b;
@@ -274,14 +281,22 @@ TEST(HiTMapBacktrace, ReturnsTheShortestPathOverTheEdgesTheValidatorAccepts) {
     const double expected = bruteLength(si, g, adj, a, b, 5, 1.0);
     if (!std::isfinite(expected)) continue;
     ++compared;
-    for (HiTMapBacktrace* planner : {&with_landmarks, &euclid_only}) {
+    for (HiTMapBacktrace* planner : {&with_landmarks, &all_landmarks, &euclid_only}) {
       const Outcome r = solve(*planner, si, a, b);
       ASSERT_EQ(r.status, ob::PlannerStatus::EXACT_SOLUTION) << "query " << q;
-      EXPECT_NEAR(pathOf(r).length(), expected, 1e-9) << "query " << q << " landmarks " << planner->getLandmarks();
+      EXPECT_NEAR(pathOf(r).length(), expected, 1e-9)
+          << "query " << q << " landmarks " << planner->getLandmarks() << " active " << planner->getActiveLandmarks();
       EXPECT_TRUE(pathOf(r).check()) << "query " << q;
     }
-    // The landmark bound is at least the straight distance: never more nodes closed.
+    // The landmark bound is at least the straight distance: never more nodes closed (the four landmarks and all
+    // eight are not ordered so: their ties differ).
     EXPECT_LE(with_landmarks.nodesExpanded(), euclid_only.nodesExpanded()) << "query " << q;
+    EXPECT_LE(all_landmarks.nodesExpanded(), euclid_only.nodesExpanded()) << "query " << q;
+    // Shortened (where the random graph's nodes of degree 8 make a footprint): valid and never longer.
+    const Outcome r = solve(shortened, si, a, b);
+    ASSERT_EQ(r.status, ob::PlannerStatus::EXACT_SOLUTION) << "query " << q;
+    EXPECT_LE(pathOf(r).length(), expected + 1e-9) << "query " << q;
+    EXPECT_TRUE(pathOf(r).check()) << "query " << q;
   }
   EXPECT_GE(compared, 40);
 }
@@ -311,6 +326,7 @@ TEST(HiTMapBacktrace, ApproximatesWhenTheGoalJoinsNoReachableNode) {
   const auto si = wallRoom();
   const RoadmapGraph g = aroundTheWall();
   HiTMapBacktrace planner(si, g);
+  planner.setShorten(false);
   // The goal joins only n5, which no edge reaches: the path ends at the reachable node nearest to the goal, n3
   // (1.3 m from it; n2 is 1.39 m), around the wall.
   const Vec2 goal(3.5, 2.2);
@@ -325,6 +341,70 @@ TEST(HiTMapBacktrace, ApproximatesWhenTheGoalJoinsNoReachableNode) {
   const Outcome far = solve(planner, si, Vec2(1.0, 0.5), Vec2(0.5, 2.3));  // n0 1.39 m, n1 1.30 m away
   ASSERT_EQ(far.status, ob::PlannerStatus::APPROXIMATE_SOLUTION);
   expectPath(pathOf(far), {Vec2(1.0, 0.5), g.nodes[0], g.nodes[1]});
+}
+
+// A roadmap as HiTMap makes one: nodes on a 0.3 m lattice over the room's valid states, 8-connected by the valid
+// motions between them.
+RoadmapGraph latticeGraph(const ob::SpaceInformationPtr& si) {
+  RoadmapGraph g;
+  constexpr int kSide = 13;  // 0.15 ... 3.75 m
+  std::vector<int> id(kSide * kSide, -1);
+  for (int j = 0; j < kSide; ++j)
+    for (int i = 0; i < kSide; ++i) {
+      const Vec2 p(0.15 + 0.3 * i, 0.15 + 0.3 * j);
+      if (!si->isValid(stateAt(si, p).get())) continue;
+      id[j * kSide + i] = static_cast<int>(g.nodes.size());
+      g.nodes.push_back(p);
+    }
+  for (int j = 0; j < kSide; ++j)
+    for (int i = 0; i < kSide; ++i)
+      for (const auto& [di, dj] : {std::pair<int, int>{1, 0}, {0, 1}, {1, 1}, {1, -1}}) {
+        const int a = id[j * kSide + i];
+        if (a < 0 || i + di >= kSide || j + dj < 0 || j + dj >= kSide) continue;
+        const int b = id[(j + dj) * kSide + i + di];
+        if (b < 0) continue;
+        const Vec2 pa = g.nodes[a], pb = g.nodes[b];
+        if (si->checkMotion(stateAt(si, pa).get(), stateAt(si, pb).get()))
+          g.edges.push_back({static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b), (pa - pb).norm()});
+      }
+  return g;
+}
+
+TEST(HiTMapBacktrace, ShortensThePathByLineOfSight) {
+  const auto si = wallRoom();
+  const RoadmapGraph g = latticeGraph(si);
+  HiTMapBacktrace planner(si, g), graph_path(si, g);
+  EXPECT_TRUE(planner.getShorten());  // the default
+  graph_path.setShorten(false);
+  // Open space left of the wall, between two lattice nodes: the straight segment (1.90 m; the lattice's octile path
+  // is 2 x 0.42 + 4 x 0.3 = 2.05 m).
+  const Vec2 a(0.75, 0.75), b(1.35, 2.55);
+  const Outcome open = solve(planner, si, a, b);
+  ASSERT_EQ(open.status, ob::PlannerStatus::EXACT_SOLUTION);
+  expectPath(pathOf(open), {a, b});
+  EXPECT_TRUE(pathOf(open).check());
+  // (the start and the goal join their own node and its four nearest; the graph path is the lattice's)
+  EXPECT_NEAR(pathOf(solve(graph_path, si, a, b)).length(), 2.0 * 0.3 * std::sqrt(2.0) + 4.0 * 0.3, 1e-9);
+  // Round the wall: valid, shorter than the graph path, and no shorter than the geometry allows - up to the wall's
+  // top (y 3.0) at x 1.9 and from x 2.1 down again: 2 x 2.53 + 0.2 m.
+  const Vec2 c(3.25, 0.75);
+  const Outcome round = solve(planner, si, a, c);
+  const Outcome lattice = solve(graph_path, si, a, c);
+  ASSERT_EQ(round.status, ob::PlannerStatus::EXACT_SOLUTION);
+  ASSERT_EQ(lattice.status, ob::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_TRUE(pathOf(round).check());
+  // The footprint keeps a lattice step off the wall's margin, so the path follows the lattice over the wall's top
+  // (6.17 m against 6.41 m, 10 states against 19).
+  EXPECT_LT(pathOf(round).length(), pathOf(lattice).length() - 0.2);
+  EXPECT_GE(pathOf(round).length(), 2.0 * (Vec2(1.9, 3.0) - a).norm() + 0.2);
+  EXPECT_LT(pathOf(round).getStateCount(), pathOf(lattice).getStateCount());
+  // A graph that is no lattice (no node with eight neighbours) has no footprint: its path is kept as found.
+  const RoadmapGraph sparse = aroundTheWall();
+  HiTMapBacktrace kept(si, sparse);
+  const Outcome r = solve(kept, si, Vec2(1.0, 0.5), Vec2(3.0, 0.5));
+  ASSERT_EQ(r.status, ob::PlannerStatus::EXACT_SOLUTION);
+  expectPath(pathOf(r),
+             {Vec2(1.0, 0.5), sparse.nodes[0], sparse.nodes[1], sparse.nodes[2], sparse.nodes[3], Vec2(3.0, 0.5)});
 }
 
 TEST(HiTMapBacktrace, RefusesWhatItCannotStartFrom) {
