@@ -326,10 +326,17 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
     }
   }
   // The frontier being driven to dropped out of the graph (an edge through a narrow door flickers as the cells at its
-  // jambs change class): keep to the last path for a while instead of turning to another frontier.
-  if (last_frontier_ && !current_found && !last_path_.empty() && held_ < params_.hold_frames) {
+  // jambs change class): keep to the last path for a while instead of turning to another frontier - unless it leads
+  // through a place the stall rule avoids (the searches leave those out; the held path must too).
+  std::vector<Vec2> held_path;
+  if (last_frontier_ && !current_found && !last_path_.empty() && held_ < params_.hold_frames)
+    held_path = remainingPath(last_path_, robot);
+  const bool held_avoided = std::any_of(held_path.begin(), held_path.end(), [&](const Vec2& w) {
+    return (w - robot).norm() > params_.start_radius_m && avoided_.contains(w);
+  });
+  if (!held_path.empty() && !held_avoided) {
     ++held_;
-    plan.waypoints_O = remainingPath(last_path_, robot);
+    plan.waypoints_O = std::move(held_path);
     plan.mode = "explore";
     return plan;
   }
