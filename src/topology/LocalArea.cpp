@@ -194,33 +194,49 @@ void LocalArea::stitch(const Topology& topology, const map::OccupancyGrid& map) 
   const auto first = topology.submap(submaps_.front());
   const double interval = first->cellsPerInterval() * first->resolution();
   const double reach_m = interval * std::sqrt(2.0) + 1e-6;
-  // Live nodes (a block at the front of nodes_) hashed by interval-sized cells.
+  // Live nodes (a block at the front of nodes_) by interval-sized cells: a dense grid over their cells' box
+  // (CSR, each cell's nodes in node order), as the live roadmap lies in the local map's window.
   auto cellOf = [&](const Vec2& p) {
     return std::make_pair(static_cast<std::int64_t>(std::floor(p.x() / interval)),
                           static_cast<std::int64_t>(std::floor(p.y() / interval)));
   };
-  auto code = [](std::int64_t i, std::int64_t j) {
-    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(i)) << 32) | static_cast<std::uint32_t>(j);
-  };
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> live;
   std::uint32_t live_count = 0;
-  while (live_count < nodes_.size() && nodes_[live_count].ref.isLive()) {
-    const auto c = cellOf(nodes_[live_count].position_O);
-    live[code(c.first, c.second)].push_back(live_count);
-    ++live_count;
+  while (live_count < nodes_.size() && nodes_[live_count].ref.isLive()) ++live_count;
+  if (live_count == 0) return;
+  std::int64_t i0 = std::numeric_limits<std::int64_t>::max(), j0 = i0, i1 = std::numeric_limits<std::int64_t>::min(),
+               j1 = i1;
+  for (std::uint32_t l = 0; l < live_count; ++l) {
+    const auto c = cellOf(nodes_[l].position_O);
+    i0 = std::min(i0, c.first), j0 = std::min(j0, c.second), i1 = std::max(i1, c.first), j1 = std::max(j1, c.second);
+  }
+  const std::int64_t nx = i1 - i0 + 1, ny = j1 - j0 + 1;
+  auto cellIndex = [&](std::int64_t i, std::int64_t j) { return static_cast<std::size_t>((j - j0) * nx + (i - i0)); };
+  std::vector<std::uint32_t> offsets(static_cast<std::size_t>(nx * ny) + 1, 0), live(live_count);
+  for (std::uint32_t l = 0; l < live_count; ++l) {
+    const auto c = cellOf(nodes_[l].position_O);
+    ++offsets[cellIndex(c.first, c.second) + 1];
+  }
+  for (std::size_t k = 1; k < offsets.size(); ++k) offsets[k] += offsets[k - 1];
+  {
+    std::vector<std::uint32_t> fill(offsets.begin(), offsets.end() - 1);
+    for (std::uint32_t l = 0; l < live_count; ++l) {
+      const auto c = cellOf(nodes_[l].position_O);
+      live[fill[cellIndex(c.first, c.second)]++] = l;
+    }
   }
   int ix = 0, iy = 0;
   for (std::uint32_t n = live_count; n < nodes_.size(); ++n) {
     const Vec2 p = nodes_[n].position_O;
     if (!map.grid.cellOf(p, ix, iy)) continue;
     const auto c = cellOf(p);
-    for (std::int64_t j = c.second - 2; j <= c.second + 2; ++j)
-      for (std::int64_t i = c.first - 2; i <= c.first + 2; ++i) {
-        const auto it = live.find(code(i, j));
-        if (it == live.end()) continue;
-        for (std::uint32_t l : it->second)
+    for (std::int64_t j = std::max(c.second - 2, j0); j <= std::min(c.second + 2, j1); ++j)
+      for (std::int64_t i = std::max(c.first - 2, i0); i <= std::min(c.first + 2, i1); ++i) {
+        const std::size_t cell = cellIndex(i, j);
+        for (std::uint32_t k = offsets[cell]; k < offsets[cell + 1]; ++k) {
+          const std::uint32_t l = live[k];
           if ((nodes_[l].position_O - p).norm() <= reach_m && map::segmentIsFree(map, p, nodes_[l].position_O))
             edges_.push_back({n, l, static_cast<float>((nodes_[l].position_O - p).norm()), LocalAreaEdgeKind::Stitch});
+        }
       }
   }
 }
