@@ -11,8 +11,8 @@
 //    query in DIR, its first line fixed (OMPL 1.5.2 writes an empty version, DESIGN 7).
 // 4. Direct timing (unless --no-direct-timing): per query and planner, --runs solves timed around solve() alone
 //    (SolveTiming: no termination-condition or progress thread), on the same SpaceInformation and queries, after
-//    --warmup untimed solves (the first few solves of a fresh planner run 2-3x slower while caches and branch
-//    predictors settle, for HiTMapBacktrace's 10 us as for RRT's 100 us).
+//    --warmup untimed solves for every planner but the length reference (a fresh HiTMapBacktrace took 54, 32, 23,
+//    then 20 us on one bug-trap query while caches and branch predictors settled).
 //    Benchmark's per-run threads cost 0.1-1 ms, more than HiTMapBacktrace's whole solve, so its "time" column
 //    measures the harness; these numbers are the planners' own.
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
@@ -76,7 +76,7 @@ const char* kQueryBenchUsage =
     "              thread; every planner but RRTstar stops at its first solution (path length with an infinite\n"
     "              cost threshold, or an exact solution in the problem); RRTstar runs --time (the length reference)\n"
     "  --warmup    untimed solves before the timed ones, per query and planner but RRTstar (default 3): a fresh\n"
-    "              planner's first solves run 2-3x slower while the caches settle\n"
+    "              HiTMapBacktrace's first solves ran up to 2.7x slower while the caches settled\n"
     "Writes DIR/query_<k>.log (OMPL benchmark logs: ompl_benchmark_statistics DIR/*.log -d DIR/q.db) and\n"
     "DIR/query_bench.json, and prints that JSON as the last stdout line: per planner the median time to the\n"
     "first solution, the exact success rate, median path lengths, and HiTMapBacktrace's ratios against\n"
@@ -289,7 +289,7 @@ int queryBenchCommand(const std::vector<std::string>& argv) {
   HITMAP_PARAM(table, "query", query, active_landmarks,
                "HiTMapBacktrace: the landmarks each search uses, those bounding its start best (0: all)");
   HITMAP_PARAM(table, "query", query, shorten,
-               "HiTMapBacktrace: shorten the graph path by line of sight on the benchmark's SpaceInformation");
+               "HiTMapBacktrace: shorten the graph path by line of sight (segments checked on the SpaceInformation)");
   HITMAP_PARAM(table, "query", query, attempts_per_query, "pairs drawn per query wanted before giving up");
   if (args.has("--help")) {
     std::cout << kQueryBenchUsage

@@ -28,12 +28,13 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kDefaultLandmarks = 8;
 constexpr double kMaxIndexCellsPerSide = 1024.0;  // a wider graph gets coarser cells, not a huge index
 // The footprint (shortenPath's free check that costs no motion check): the cells, one lattice spacing wide, that
-// hold a node with all eight lattice neighbours - a node a lattice step or more inside the free space the roadmap
-// covers. With every node's cell (1.5 spacings wide, so that a rotated lattice leaves no hole) more than one
-// shortcut in two that it let through crossed the robot's margin at a wall (bug trap, grid and FCL checkers): each
-// such try costs a motion check, and with FCL a long motion's check costs about as much as the path's edges'.
+// hold a node of degree 8 or more - a lattice node with all eight neighbours, a lattice step or more inside the
+// free space the roadmap covers. With every node's cell (1.5 spacings wide, so that a rotated lattice leaves no hole)
+// more than one shortcut in two that it let through crossed the robot's margin at a wall (bug trap, grid and FCL
+// checkers): each such try costs a motion check, and with FCL a long motion's check costs about as much as the path's
+// edges'.
 constexpr double kFootprintCellsPerSpacing = 1.0;
-constexpr double kMaxFootprintCellsPerSide = 4096.0;
+constexpr double kMaxFootprintCellsPerSide = 2048.0;  // 4 MB at most
 constexpr std::uint32_t kFootprintMinDegree = 8;
 
 using HeapItem = std::pair<double, std::uint32_t>;

@@ -36,11 +36,11 @@ struct RoadmapGraph {
 // SpaceInformation (validate_edges): an A* path with a refused edge drops that edge and searches again
 // (LazyPRM's rule), so every returned path passes PathGeometric::check. The path is then shortened by line of
 // sight (shorten, on by default): from each state kept, the farthest later state of the graph path whose straight
-// segment stays in the roadmap's footprint - cells holding a node with all eight lattice neighbours, free space
-// the roadmap covers with a step to spare - found with strides 2, 4, 8, ... states ahead, then halving between;
-// that segment is then checked on this SpaceInformation (halving back towards the next state while it fails), and
-// a graph edge is checked only where the path keeps it. So about one motion check per kept segment: with the FCL
-// checker a long motion's check costs as much as many short edges', and probing on the SpaceInformation itself
+// segment stays in the roadmap's footprint - cells holding a node of degree 8 or more (a lattice node with all its
+// neighbours), free space the roadmap covers with a step to spare - found with strides 2, 4, 8, ... states ahead, then
+// halving between; that segment is then checked on this SpaceInformation (halving back towards the next state while it
+// fails), and a graph edge is checked only where the path keeps it. So about one motion check per kept segment: with
+// the FCL checker a long motion's check costs as much as many short edges', and probing on the SpaceInformation itself
 // made the FCL solve 3x slower. The roadmap is a lattice (0.3 m, 8-connected): its paths are up to 8% longer than
 // the straight line in open space, 1.06-1.09x RRTstar's after 1 s (issue 5 asks 1.1x); shortened about 1.04x. A
 // graph that is no lattice (no node of degree 8) has no footprint and keeps its path. With validate_edges off the
@@ -144,7 +144,8 @@ class HiTMapBacktrace : public ompl::base::Planner {
   double index_cell_used_m_ = 1.0;  // the cell used (coarser for a very wide graph)
   int index_nx_ = 0, index_ny_ = 0;
   std::vector<std::uint32_t> cell_offsets_, cell_nodes_;
-  // Footprint: cells of a uniform grid that hold a node (the free space the roadmap covers), for shortening.
+  // Footprint: cells of a uniform grid that hold a node of degree 8 or more (free space the roadmap covers with a
+  // lattice step to spare), for shortening; at most 2048 cells a side (coarser for a very wide graph).
   Vec2 footprint_origin_ = Vec2::Zero();
   double footprint_cell_m_ = 1.0;
   int footprint_nx_ = 0, footprint_ny_ = 0;
