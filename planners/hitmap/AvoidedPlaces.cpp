@@ -36,6 +36,11 @@ bool AvoidedPlaces::contains(const Vec2& q) const {
                      [&](const Place& p) { return (p.position_O - q).norm() <= params_.radius_m; });
 }
 
+bool AvoidedPlaces::blocks(const std::vector<Vec2>& path_O, const Vec2& robot_O, double exempt_m) const {
+  return std::any_of(path_O.begin(), path_O.end(),
+                     [&](const Vec2& w) { return (w - robot_O).norm() > exempt_m && contains(w); });
+}
+
 void AvoidedPlaces::expire(std::uint32_t frame) {
   places_.erase(
       std::remove_if(places_.begin(), places_.end(), [frame](const Place& p) { return frame >= p.until_frame; }),

@@ -44,6 +44,10 @@ class AvoidedPlaces {
   bool mask(const std::vector<topology::LocalAreaNode>& nodes, std::vector<std::uint8_t>& mask) const;
   // A place lies within radius_m of p (for targets that are no node of the local area: a route's vertex across).
   bool contains(const Vec2& p) const;
+  // A waypoint of path_O farther than exempt_m from robot_O lies at a place (a path kept without a search - the
+  // hold of HiTMapPlanner - must keep off them as the searches do; the robot's own spot is exempt, as the start
+  // nodes are).
+  bool blocks(const std::vector<Vec2>& path_O, const Vec2& robot_O, double exempt_m) const;
   const std::vector<Place>& places() const { return places_; }
   const std::vector<Vec2>& noted() const { return noted_; }
   bool empty() const { return places_.empty(); }

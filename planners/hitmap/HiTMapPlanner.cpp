@@ -331,10 +331,7 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
   std::vector<Vec2> held_path;
   if (last_frontier_ && !current_found && !last_path_.empty() && held_ < params_.hold_frames)
     held_path = remainingPath(last_path_, robot);
-  const bool held_avoided = std::any_of(held_path.begin(), held_path.end(), [&](const Vec2& w) {
-    return (w - robot).norm() > params_.start_radius_m && avoided_.contains(w);
-  });
-  if (!held_path.empty() && !held_avoided) {
+  if (!held_path.empty() && !avoided_.blocks(held_path, robot, params_.start_radius_m)) {
     ++held_;
     plan.waypoints_O = std::move(held_path);
     plan.mode = "explore";

@@ -251,6 +251,12 @@ TEST(AvoidedPlaces, NoteThePathsAheadOfTheRobotThenAvoidRenewAndExpire) {
   EXPECT_EQ(places.places().front().until_frame, 60u);
   EXPECT_TRUE(places.contains(Vec2(0.62, 0.1)));
   EXPECT_FALSE(places.contains(Vec2(1.5, 0.0)));
+  // A path kept without a search (HiTMapPlanner's hold) through a place is blocked; not for the places within the
+  // exempt radius of the robot (its own spot), nor a path that keeps 0.2 m off every place.
+  EXPECT_TRUE(places.blocks(east, Vec2(0.0, 0.0), 0.6));   // 0.9 m along: a place 0.9 m from the robot
+  EXPECT_FALSE(places.blocks(east, Vec2(0.0, 0.0), 1.0));  // the places are all within 1 m of it
+  EXPECT_FALSE(places.blocks({Vec2(0.0, 0.0), Vec2(0.45, 0.5), Vec2(0.9, 0.5)}, Vec2(0.0, 0.0), 0.3));
+  EXPECT_TRUE(places.blocks({Vec2(2.0, 0.0), Vec2(0.9, 0.1)}, Vec2(2.0, 0.0), 0.6));
   // A first waypoint 1.2 m away, beyond ahead_m: taken all the same (at least one farther than beyond_m).
   AvoidedPlaces far(AvoidedPlaces::Params{1.0, 0.6, 0.2});
   far.note({Vec2(0.0, 0.0), Vec2(0.1, 0.0), Vec2(1.3, 0.0), Vec2(2.5, 0.0)});
