@@ -13,6 +13,7 @@
 #include <string>
 #include <utility>
 
+#include "hitmap/common/Dijkstra.h"
 #include "hitmap/common/Error.h"
 #include "hitmap/state_spaces/LocalMapSpace.h"
 
@@ -38,17 +39,8 @@ constexpr double kMaxFootprintCellsPerSide = 2048.0;  // 4 MB at most
 constexpr std::uint32_t kFootprintMinDegree = 8;
 
 using HeapItem = std::pair<double, std::uint32_t>;
-void heapPush(std::vector<HeapItem>& heap, double key, std::uint32_t v) {
-  heap.emplace_back(key, v);
-  std::push_heap(heap.begin(), heap.end(), std::greater<HeapItem>());
-}
-HeapItem heapPop(std::vector<HeapItem>& heap) {
-  std::pop_heap(heap.begin(), heap.end(), std::greater<HeapItem>());
-  const HeapItem top = heap.back();
-  heap.pop_back();
-  return top;
-}
 
+// A*'s open list (a binary heap of Open items, least first).
 template <class Item>
 void openPush(std::vector<Item>& open, const Item& item) {
   open.push_back(item);
@@ -277,23 +269,15 @@ void HiTMapBacktrace::setLandmarks(int count) {
   landmark_dist_.clear();
   if (wanted == 0) return;
   // Dijkstra over the whole graph (every edge, as made: refusals only lengthen paths later).
-  std::vector<HeapItem> heap;
+  std::vector<double> scratch;
   auto distancesFrom = [&](std::uint32_t source, double* d) {
-    std::fill(d, d + n, kInf);
-    d[source] = 0.0;
-    heap.clear();
-    heapPush(heap, 0.0, source);
-    while (!heap.empty()) {
-      const auto [dv, v] = heapPop(heap);
-      if (dv > d[v]) continue;
-      for (std::uint32_t k = offsets_[v]; k < offsets_[v + 1]; ++k) {
-        const Arc& a = arcs_[k];
-        if (dv + a.length_m < d[a.to]) {
-          d[a.to] = dv + a.length_m;
-          heapPush(heap, d[a.to], a.to);
-        }
-      }
-    }
+    dijkstra(
+        n, {{source, 0.0}},
+        [&](std::uint32_t v, const auto& relax) {
+          for (std::uint32_t k = offsets_[v]; k < offsets_[v + 1]; ++k) relax(arcs_[k].to, arcs_[k].length_m);
+        },
+        scratch);
+    std::copy(scratch.begin(), scratch.end(), d);
   };
   // Farthest-point landmarks in the largest component (the others are told apart by infinite distances): the
   // first farthest from a node of it, each next farthest from those chosen.

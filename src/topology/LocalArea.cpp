@@ -204,26 +204,22 @@ void LocalArea::stitch(const Topology& topology, const map::OccupancyGrid& map) 
   std::uint32_t live_count = 0;
   while (live_count < nodes_.size() && nodes_[live_count].ref.isLive()) ++live_count;
   if (live_count == 0) return;
+  std::vector<std::pair<std::int64_t, std::int64_t>> live_cells(live_count);
   std::int64_t i0 = std::numeric_limits<std::int64_t>::max(), j0 = i0, i1 = std::numeric_limits<std::int64_t>::min(),
                j1 = i1;
   for (std::uint32_t l = 0; l < live_count; ++l) {
-    const auto c = cellOf(nodes_[l].position_O);
+    const auto c = live_cells[l] = cellOf(nodes_[l].position_O);
     i0 = std::min(i0, c.first), j0 = std::min(j0, c.second), i1 = std::max(i1, c.first), j1 = std::max(j1, c.second);
   }
   const std::int64_t nx = i1 - i0 + 1, ny = j1 - j0 + 1;
   auto cellIndex = [&](std::int64_t i, std::int64_t j) { return static_cast<std::size_t>((j - j0) * nx + (i - i0)); };
   std::vector<std::uint32_t> offsets(static_cast<std::size_t>(nx * ny) + 1, 0), live(live_count);
-  for (std::uint32_t l = 0; l < live_count; ++l) {
-    const auto c = cellOf(nodes_[l].position_O);
-    ++offsets[cellIndex(c.first, c.second) + 1];
-  }
+  for (const auto& c : live_cells) ++offsets[cellIndex(c.first, c.second) + 1];
   for (std::size_t k = 1; k < offsets.size(); ++k) offsets[k] += offsets[k - 1];
   {
     std::vector<std::uint32_t> fill(offsets.begin(), offsets.end() - 1);
-    for (std::uint32_t l = 0; l < live_count; ++l) {
-      const auto c = cellOf(nodes_[l].position_O);
-      live[fill[cellIndex(c.first, c.second)]++] = l;
-    }
+    for (std::uint32_t l = 0; l < live_count; ++l)
+      live[fill[cellIndex(live_cells[l].first, live_cells[l].second)]++] = l;
   }
   int ix = 0, iy = 0;
   for (std::uint32_t n = live_count; n < nodes_.size(); ++n) {
