@@ -55,6 +55,9 @@ def main(argv):
         print(f"| {t + 1} | {last['frame']} | {len(seen)} | {active} | {stored} | {stored / len(seen):.0f} | "
               f"{ms[len(ms) // 2]:.2f} |")
     bad = summary["termination"] in ("collision", "error") or summary["collisions"] > 0
+    if len(tenths) >= 10:
+        # The first lap has nothing mapped ahead of the robot; from the second on the local area holds both sides.
+        print(f"active bytes, third to last tenth: {tenths[2]} -> {tenths[9]} ({tenths[9] / tenths[2]:.2f}x)")
     if len(tenths) >= 10 and tenths[9] > 1.5 * tenths[1]:
         print(f"active memory grew: {tenths[1]} -> {tenths[9]} bytes (second to last tenth)")
         bad = True

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "hitmap/common/Error.h"
 #include "hitmap/common/Timer.h"
 
 namespace hitmap {
@@ -12,7 +13,10 @@ HiTMap::HiTMap(const Params& params)
       roadmap_(params.roadmap, edge_validator_),
       topology_(params.topology),
       local_area_(params.local_area),
-      loop_validator_(params.loops) {}
+      loop_validator_(params.loops) {
+  if (params.loops_per_submap < 0)
+    throw Error("HiTMap: loops_per_submap must be >= 0 (0: no limit), got " + std::to_string(params.loops_per_submap));
+}
 
 const HiTMapFrame& HiTMap::update(const pcl::PointCloud<pcl::PointXYZ>& cloud_S, const Iso3& T_O_S,
                                   const Pose2& T_O_B, double base_z_O, const std::optional<LoopCandidate>& candidate) {
@@ -32,6 +36,7 @@ const HiTMapFrame& HiTMap::update(const pcl::PointCloud<pcl::PointXYZ>& cloud_S,
   stage = Timer();
   frame_.new_submap = topology_.advance(T_O_B, frame_.frame, k, res);
   frame_.submap_id = topology_.currentId();
+  if (frame_.new_submap) current_loops_accepted_ = 0;
   const double advance_ms = stage.elapsedMs();
 
   stage = Timer();
@@ -43,8 +48,13 @@ const HiTMapFrame& HiTMap::update(const pcl::PointCloud<pcl::PointXYZ>& cloud_S,
   components_.update(topology_);
   frame_.topology_ms = advance_ms + stage.elapsedMs();
 
-  if (candidate && candidate->submap_id >= 0 && candidate->submap_id < frame_.submap_id &&
-      loops_seen_.insert({candidate->submap_id, frame_.submap_id}).second) {
+  // A candidate is handled once per pair (candidate submap, current submap); under loops_per_submap, a pair
+  // met after the current submap's budget is used up is skipped (and counted once).
+  const bool handle = candidate && candidate->submap_id >= 0 && candidate->submap_id < frame_.submap_id &&
+                      loops_seen_.insert({candidate->submap_id, frame_.submap_id}).second;
+  const bool budget_left = params_.loops_per_submap == 0 || current_loops_accepted_ < params_.loops_per_submap;
+  if (handle && !budget_left) ++skipped_loops_;
+  if (handle && budget_left) {
     stage = Timer();
     const auto submap = topology_.submap(candidate->submap_id);
     // Where the measurement puts the candidate's anchor now, and the anchors' relative pose it implies.
@@ -60,6 +70,7 @@ const HiTMapFrame& HiTMap::update(const pcl::PointCloud<pcl::PointXYZ>& cloud_S,
     record.connections = check.connections;
     record.reason = check.accepted || params_.check_loops ? check.reason : "not checked (" + check.reason + ")";
     topology_.addLoop(record, T_Mi_Mc, check.links);
+    current_loops_accepted_ += record.accepted;
     frame_.loop = record;
     frame_.loop_ms = stage.elapsedMs();
     if (params_.correct_on_loop) {

@@ -57,7 +57,9 @@ struct HiTMapFrame {
 //
 // Loops: a candidate (from place recognition) is handled once per pair (candidate submap, current submap):
 // the LoopValidator checks it on the current local map, the Topology records it, the pose graph gets its
-// constraint (accepted or not) and is solved; only anchors move.
+// constraint (accepted or not) and is solved; only anchors move. Params::loops_per_submap bounds the accepted
+// loops a submap gets: a place driven over on every lap of a patrol would otherwise get one more constraint, and
+// one more pose graph solve, per lap (each new submap meets every older lap there).
 //
 // Life cycle: built once from Params (each part validates its own); update() once per frame; the layers are
 // read between updates. localArea() builds the planning graph on demand.
@@ -73,6 +75,11 @@ class HiTMap {
     // The paper's connectivity check of loop candidates; off (an ablation): every candidate is accepted, as a
     // place recognizer alone would (the check still runs, so its count and reason are recorded).
     bool check_loops = true;
+    // At most this many accepted loops per current submap (0: no limit, the paper's rule): once reached, further
+    // candidates in that submap are skipped (not checked, recorded or solved; counted by skippedLoops()). Rejected
+    // candidates do not count, so a false candidate never uses up a place's budget. 2: the 22-run sweep is as with
+    // no limit (one campus run 6 frames longer); the soak's corrections 2067 -> 907.
+    int loops_per_submap = 2;
   };
 
   explicit HiTMap(const Params& params);
@@ -103,6 +110,9 @@ class HiTMap {
   // continues into.
   void setPinnedSubmaps(const std::vector<int>& ids) { pinned_submaps_ = ids; }
 
+  // Loop candidates skipped under Params::loops_per_submap so far.
+  std::size_t skippedLoops() const { return skipped_loops_; }
+
   HiTMapMemory memory() const;
 
  private:
@@ -117,6 +127,8 @@ class HiTMap {
   topology::LocalArea local_area_;
   topology::LoopValidator loop_validator_;
   std::set<std::pair<int, int>> loops_seen_;
+  int current_loops_accepted_ = 0;  // accepted loops of the current submap
+  std::size_t skipped_loops_ = 0;
   HiTMapFrame frame_;
   std::uint32_t frame_count_ = 0;
 };

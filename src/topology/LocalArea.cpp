@@ -21,6 +21,8 @@ bool isAvoided(const std::vector<std::uint8_t>* avoid, std::uint32_t v) {
 LocalArea::LocalArea(const Params& params) : params_(params) {
   if (params.hops < 0) throw Error("LocalArea: hops must be >= 0, got " + std::to_string(params.hops));
   if (params.max_submaps < 0) throw Error("LocalArea: max_submaps must be >= 0, got " + std::to_string(params.max_submaps));
+  if (!(params.skip_covered >= 0.0 && params.skip_covered <= 1.0))
+    throw Error("LocalArea: skip_covered must be in [0, 1], got " + std::to_string(params.skip_covered));
 }
 
 void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const map::OccupancyGrid* map,
@@ -29,19 +31,78 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
   edges_.clear();
   submaps_.clear();
   cleared_ = 0;
+  skipped_ = 0;
   const std::size_t cap = params_.max_submaps > 0 ? static_cast<std::size_t>(params_.max_submaps) : topology.submapCount();
-  merged_.assign(topology.submapCount(), 0);
+  merged_.assign(topology.submapCount(), 0);  // per submap id: 1 merged, 2 left out by skip_covered
+
+  // skip_covered's lattice cells, each with the newest submap holding a vertex in it (the live roadmap counts as
+  // the submap after the current one). A cell covers a submap only for a later pass: a submap at least `gap` ids
+  // newer, more travel than the window spans (consecutive submaps overlap: the roadmap freezes a vertex whose bin
+  // changed while the robot is still beside it).
+  const bool skipping = params_.skip_covered > 0.0 && map != nullptr && topology.submapCount() > 0;
+  covered_.clear();
+  double cover_interval = 0.0;
+  int gap = 0;
+  auto cellCode = [&](const Vec2& p) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(std::floor(p.x() / cover_interval))) << 32) |
+           static_cast<std::uint32_t>(std::floor(p.y() / cover_interval));
+  };
+  auto cover = [&](const Vec2& p, int id) {
+    int& newest = covered_.try_emplace(cellCode(p), id).first->second;
+    newest = std::max(newest, id);
+  };
+  if (skipping) {
+    const auto first = topology.submap(0);
+    cover_interval = first->cellsPerInterval() * first->resolution();
+    gap = static_cast<int>(std::ceil(map->grid.size * map->grid.resolution_m / topology.params().submap_interval_m)) + 1;
+    for (const roadmap::RoadmapVertex& v : live.vertices()) cover(v.position_O, topology.currentId() + 1);
+  }
+  auto isPinned = [&](int id) { return std::find(pinned.begin(), pinned.end(), id) != pinned.end(); };
+  // Merges id unless skip_covered leaves it out.
+  auto choose = [&](int id) {
+    const auto sm = topology.submap(id);
+    const Pose2 T_O_M = topology.anchorInOdometry(id);
+    if (skipping && id != topology.currentId() && !isPinned(id) && sm->vertexCount() > 0) {
+      std::size_t inside = 0;
+      bool frontier_uncovered = false;
+      for (std::uint32_t i = 0; i < sm->vertexCount(); ++i) {
+        const Vec2 p = T_O_M * sm->positionInAnchor(i);
+        // Covered: a later pass's vertex in its cell or one beside it (the passes' lattices are offset by the
+        // corrections between them).
+        bool near = false;
+        for (int dj = -1; dj <= 1 && !near; ++dj)
+          for (int di = -1; di <= 1 && !near; ++di) {
+            const auto it = covered_.find(cellCode(p + cover_interval * Vec2(di, dj)));
+            near = it != covered_.end() && it->second >= id + gap;
+          }
+        inside += near;
+        frontier_uncovered = frontier_uncovered || (!near && topology.isFrontier(id, i));
+      }
+      if (!frontier_uncovered && static_cast<double>(inside) >= params_.skip_covered * sm->vertexCount()) {
+        merged_[id] = 2;
+        ++skipped_;
+        return;
+      }
+    }
+    if (skipping)
+      for (std::uint32_t i = 0; i < sm->vertexCount(); ++i) cover(T_O_M * sm->positionInAnchor(i), id);
+    merged_[id] = 1;
+    submaps_.push_back(id);
+  };
+
   if (topology.submapCount() > 0) {
     // The current submap, then its neighbours hop by hop, newest first within a hop (within() lists each hop by
     // id), up to the cap.
     std::vector<int> hop;
-    submaps_ = topology.within(topology.currentId(), params_.hops, &hop);
-    for (std::size_t begin = 1, end = 1; begin < submaps_.size(); begin = end) {
-      while (end < submaps_.size() && hop[end] == hop[begin]) ++end;
-      std::reverse(submaps_.begin() + static_cast<std::ptrdiff_t>(begin), submaps_.begin() + static_cast<std::ptrdiff_t>(end));
+    std::vector<int> order = topology.within(topology.currentId(), params_.hops, &hop);
+    for (std::size_t begin = 1, end = 1; begin < order.size(); begin = end) {
+      while (end < order.size() && hop[end] == hop[begin]) ++end;
+      std::reverse(order.begin() + static_cast<std::ptrdiff_t>(begin), order.begin() + static_cast<std::ptrdiff_t>(end));
     }
-    if (submaps_.size() > cap) submaps_.resize(cap);
-    for (int id : submaps_) merged_[id] = 1;
+    for (int id : order) {
+      if (submaps_.size() >= cap) break;
+      choose(id);
+    }
   }
   if (params_.window_submaps && map != nullptr && components != nullptr && submaps_.size() < cap) {
     // The window's square in O; a submap joins when the box of one of its components, turned into O, meets it.
@@ -50,7 +111,7 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
     // Newest first (components are numbered submap after submap).
     for (std::uint32_t c = static_cast<std::uint32_t>(components->componentCount()); c-- > 0 && submaps_.size() < cap;) {
       const ComponentGraph::Component& comp = components->component(c);
-      if (merged_[comp.submap]) continue;
+      if (merged_[comp.submap] != 0) continue;
       const Pose2 T_O_M = topology.anchorInOdometry(comp.submap);
       Vec2 box_lo = Vec2::Constant(std::numeric_limits<double>::infinity()), box_hi = -box_lo;
       for (const Vec2& corner : {comp.lo_M, comp.hi_M, Vec2(comp.lo_M.x(), comp.hi_M.y()), Vec2(comp.hi_M.x(), comp.lo_M.y())}) {
@@ -58,10 +119,7 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
         box_lo = box_lo.cwiseMin(p);
         box_hi = box_hi.cwiseMax(p);
       }
-      if ((box_lo.array() <= hi.array()).all() && (box_hi.array() >= lo.array()).all()) {
-        merged_[comp.submap] = 1;
-        submaps_.push_back(comp.submap);
-      }
+      if ((box_lo.array() <= hi.array()).all() && (box_hi.array() >= lo.array()).all()) choose(comp.submap);
     }
   }
 
@@ -70,7 +128,7 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
   std::size_t replace = submaps_.size();
   for (int id : pinned) {
     if (submaps_.size() < cap) break;
-    if (id < 0 || id >= static_cast<int>(merged_.size()) || merged_[id]) continue;
+    if (id < 0 || id >= static_cast<int>(merged_.size()) || merged_[id] == 1) continue;
     if (replace <= 1) break;  // only the current one left
     merged_[submaps_[--replace]] = 0;
     submaps_[replace] = id;
@@ -304,7 +362,7 @@ std::int64_t LocalArea::nodeOf(int submap, std::uint32_t index) const {
 }
 
 bool LocalArea::hasSubmap(int id) const {
-  return id >= 0 && static_cast<std::size_t>(id) < merged_.size() && merged_[id] != 0;
+  return id >= 0 && static_cast<std::size_t>(id) < merged_.size() && merged_[id] == 1;
 }
 
 void LocalArea::costsFrom(const std::vector<Start>& starts, std::vector<double>& cost,
@@ -350,7 +408,8 @@ std::vector<std::uint8_t> LocalArea::reachableFrom(const std::vector<Start>& sta
 
 std::size_t LocalArea::memoryBytes() const {
   return sizeof(*this) + nodes_.capacity() * sizeof(LocalAreaNode) + edges_.capacity() * sizeof(LocalAreaEdge) +
-         submaps_.capacity() * sizeof(int) + merged_.capacity() + base_.capacity() * sizeof(std::uint32_t) + (offsets_.capacity() + incident_.capacity()) * sizeof(std::uint32_t);
+         submaps_.capacity() * sizeof(int) + merged_.capacity() +
+         covered_.bucket_count() * sizeof(void*) + covered_.size() * (sizeof(std::pair<std::uint64_t, int>) + sizeof(void*)) + base_.capacity() * sizeof(std::uint32_t) + (offsets_.capacity() + incident_.capacity()) * sizeof(std::uint32_t);
 }
 
 }  // namespace hitmap::topology

@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 #include "hitmap/map/OccupancyGrid.h"
@@ -65,6 +66,14 @@ class LocalArea {
     // cap the local area grows with the laps. The newest hold what the robot last saw there; the older ones were
     // merged, and their frontiers cleared, on the laps before, and the component graph still routes through them.
     int max_submaps = 12;
+    // Leave out a submap when at least this fraction of its vertices have a vertex of a later pass within a lattice
+    // cell (their cell or one beside it): of the live roadmap or of a submap chosen before it and newer by more
+    // travel than the window spans (0: off). Neither the current submap, a pinned one, nor one with a frontier
+    // vertex not so covered is left out; a left-out one does not count against max_submaps. Where a patrol drives
+    // past a place on every lap, each lap's submap there covers the one before: without this the local area fills
+    // up to its cap with them (the soak: 1.89x its first lap's bytes). Off by default: in the exploration worlds
+    // it costs frames (a revisit's older submaps hold joins the newer pass lacks).
+    double skip_covered = 0.0;
   };
 
   explicit LocalArea(const Params& params);
@@ -80,6 +89,7 @@ class LocalArea {
   const std::vector<LocalAreaNode>& nodes() const { return nodes_; }
   const std::vector<LocalAreaEdge>& edges() const { return edges_; }
   const std::vector<int>& submaps() const { return submaps_; }  // merged, the current one first
+  std::size_t submapsSkipped() const { return skipped_; }        // left out by Params::skip_covered
   bool hasSubmap(int id) const;
   std::size_t frontiersCleared() const { return cleared_; }
   // Edges of node n: edges()[incident(n)[m]] for m in [0, degree).
@@ -123,6 +133,8 @@ class LocalArea {
   std::vector<std::uint32_t> base_;   // per submap id: node index of its vertex 0 (when merged)
   std::vector<std::uint32_t> offsets_, incident_;
   std::size_t cleared_ = 0;
+  std::size_t skipped_ = 0;
+  std::unordered_map<std::uint64_t, int> covered_;  // skip_covered's lattice cells, reused
 };
 
 }  // namespace hitmap::topology

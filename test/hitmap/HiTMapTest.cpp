@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -286,6 +287,74 @@ TEST(HiTMap, DriftedCampusRunWithLoopsEndsWithAnchorErrorsFiveTimesSmaller) {
             << " m after\n";
   EXPECT_GT(before, 1.0) << "the drift should be large enough to matter";
   EXPECT_LT(after * 5.0, before);
+}
+
+TEST(HiTMap, ALoopBudgetPerSubmapSkipsTheCandidatesAfterItsAcceptedLoopsAndStillCorrectsTheDrift) {
+  const std::uint64_t seed = 7;
+  SCOPED_TRACE("seed " + std::to_string(seed));
+  // Twice round the south-west block of the campus, drifted, with place recognition.
+  const std::vector<Vec2> lap = {{2.0, 2.3}, {20.6, 2.3}, {20.6, 22.6}, {2.0, 22.6}, {2.0, 2.3}};
+  std::vector<Vec2> waypoints = lap;
+  waypoints.insert(waypoints.end(), lap.begin() + 1, lap.end());
+  DriveOptions o;
+  o.lidar = true;
+  o.seed = seed;
+  o.drift.trans_noise_per_m = 0.01;
+  o.drift.rot_noise_per_m = 0.002;
+  o.drift.yaw_bias_per_m = 0.0015;
+  o.place_recognition = true;
+  o.recognizer.radius_m = 5.0;
+  o.recognizer.exclude_recent = 3;
+  o.recognizer.xy_noise_m = 0.05;
+  o.recognizer.yaw_noise_rad = 0.01;
+  auto params = realParams();
+  params.loops_per_submap = 0;
+  Drive all("scene:campus", params);
+  const auto poses = routePoses(all.world, waypoints, 0.25);
+  all.run(poses, o);
+  EXPECT_EQ(all.map->skippedLoops(), 0u);
+
+  params.loops_per_submap = 1;
+  Drive one("scene:campus", params);
+  std::size_t corrections = 0, skips_checked = 0, skipped_before = 0;
+  one.run(poses, o, [&](std::size_t) {
+    if (one.map->lastFrame().correction) ++corrections;
+    if (one.map->skippedLoops() > skipped_before) {
+      // Skipped only once the current submap has its one accepted loop.
+      const int current = one.map->currentSubmap();
+      const auto& loops = one.map->topology().loops();
+      EXPECT_EQ(std::count_if(loops.begin(), loops.end(), [&](const auto& l) { return l.to == current && l.accepted; }), 1);
+      ++skips_checked;
+    }
+    skipped_before = one.map->skippedLoops();
+  });
+  // The place recognizer sees the same drive, so the same candidates: each handled or skipped.
+  ASSERT_GT(one.map->skippedLoops(), 0u);
+  EXPECT_EQ(skips_checked, one.map->skippedLoops());
+  EXPECT_EQ(one.loops + one.map->skippedLoops(), all.loops);
+  EXPECT_EQ(corrections, one.loops);
+  std::map<int, int> accepted_per_submap;
+  for (const auto& l : one.map->topology().loops()) accepted_per_submap[l.to] += l.accepted;
+  for (const auto& [submap, accepted] : accepted_per_submap) EXPECT_LE(accepted, 1) << "submap " << submap;
+  // Fewer constraints, the drift still corrected: the mean anchor error within 1.5x of every loop's.
+  const auto meanError = [](const Drive& d) {
+    double sum = 0.0;
+    for (std::size_t s = 0; s < d.true_anchors.size(); ++s)
+      sum += (d.map->topology().anchorEstimate(static_cast<int>(s)).translation() - d.true_anchors[s].translation()).norm();
+    return sum / static_cast<double>(d.true_anchors.size());
+  };
+  double before = 0.0;
+  for (std::size_t s = 0; s < one.true_anchors.size(); ++s)
+    before += (one.odom_anchors[s].translation() - one.true_anchors[s].translation()).norm();
+  before /= static_cast<double>(one.true_anchors.size());
+  std::cout << "loop budget 1: " << one.loops << " of " << all.loops << " candidates handled (" << one.accepted << " vs "
+            << all.accepted << " accepted); mean anchor error " << before << " m before, " << meanError(one)
+            << " m after (every loop: " << meanError(all) << " m)\n";
+  EXPECT_LT(meanError(one), 1.5 * meanError(all) + 0.05);
+  EXPECT_LT(meanError(one) * 3.0, before);
+
+  params.loops_per_submap = -1;
+  EXPECT_THROW(HiTMap{params}, hitmap::Error);
 }
 
 TEST(HiTMap, ACorrectionMovesEachSubmapRigidlyWithItsAnchorAndLeavesTheLiveRoadmapAlone) {

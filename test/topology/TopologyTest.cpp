@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <set>
 #include <string>
 #include <utility>
@@ -375,6 +376,82 @@ TEST(LocalArea, APinnedSubmapTakesTheLastPlaceUnderTheCap) {
   LocalArea near(one_hop);
   near.build(s.topology, s.roadmap, &s.map, nullptr, {0});
   EXPECT_EQ(near.submaps(), (std::vector<int>{current, current - 1}));
+}
+
+TEST(LocalArea, SkipCoveredLeavesOutTheFirstPassWhereTheSecondCoversItAndKeepsThePath) {
+  // Out east 12 m and back over the same open strip, a submap every 1.5 m: the way back freezes the same lattice
+  // bins again.
+  Topology::Params every_1_5_m;
+  every_1_5_m.submap_interval_m = 1.5;
+  Scene s{{}, Roadmap{Roadmap::Params{0.3}}, Topology{every_1_5_m}};
+  driveEastStrip(s);
+  const int turn = s.topology.currentId();  // the way back begins in this submap
+  const auto open = [](int, int) { return CellClass::Traversable; };
+  for (int step = 39; step >= 0; --step) {
+    const Vec2i origin(-25 + 3 * step, -25);
+    s.map = hitmap::test::makeMap(50, kRes, origin, open);
+    s.topology.advance(Pose2((origin.x() + 25) * kRes, 0.0, 0.0), 200 - step, kK, kRes);
+    s.topology.freeze(s.roadmap.update(s.map, nullptr, 200 - step, s.topology.currentId()));
+  }
+  const int current = s.topology.currentId();
+  ASSERT_GT(current, turn + 2);
+  LocalArea::Params all{1000, false, true, false, 0};  // every hop, no window submaps, no cap
+  LocalArea full(all);
+  full.build(s.topology, s.roadmap, &s.map);
+  ASSERT_EQ(full.submaps().size(), s.topology.submapCount());
+  EXPECT_EQ(full.submapsSkipped(), 0u);
+  all.skip_covered = 0.9;
+  LocalArea area(all);
+  area.build(s.topology, s.roadmap, &s.map);
+  // gap: ceil(5 m window / 1.5 m between submaps) + 1 = 5 ids between a submap and a pass that covers it.
+  const int gap = 5;
+  ASSERT_GT(area.submapsSkipped(), 0u);
+  EXPECT_EQ(area.submaps().size() + area.submapsSkipped(), s.topology.submapCount());
+  for (int id = 0; id < static_cast<int>(s.topology.submapCount()); ++id) {
+    if (area.hasSubmap(id)) continue;
+    // Only the way out is left out, and each of its vertices has one of the way back (or a live one) within
+    // a lattice cell and its neighbours, from a submap at least `gap` newer.
+    EXPECT_LT(id, turn) << "submap " << id;
+    const auto sm = s.topology.submap(id);
+    for (std::uint32_t i = 0; i < sm->vertexCount(); ++i) {
+      const Vec2 p = s.topology.positionInOdometry(id, i);
+      bool near = false;
+      for (const hitmap::topology::LocalAreaNode& n : area.nodes())
+        near = near || ((n.ref.isLive() || n.ref.submap >= id + gap) && (n.position_O - p).cwiseAbs().maxCoeff() < 2 * 0.3);
+      EXPECT_TRUE(near) << "vertex " << i << " of submap " << id << " at " << p.transpose();
+    }
+  }
+  for (int id = turn; id <= current; ++id) EXPECT_TRUE(area.hasSubmap(id)) << "the way back's submap " << id;
+  EXPECT_LT(area.nodes().size(), full.nodes().size());
+  EXPECT_LT(area.memoryBytes(), full.memoryBytes());
+  std::cout << "out and back: " << s.topology.submapCount() << " submaps, " << area.submapsSkipped() << " left out, "
+            << area.nodes().size() << " nodes of " << full.nodes().size() << ", " << area.memoryBytes() << " bytes of "
+            << full.memoryBytes() << "\n";
+  // The robot (back at the start) still reaches the strip's far end, as far as over the full graph.
+  const auto far = [](const LocalArea& a) {
+    const int from = a.nearestNode(Vec2(0.05, 0.05)), to = a.nearestNode(Vec2(14.0, 0.05));
+    double length = -1.0;
+    EXPECT_FALSE(a.shortestPath(static_cast<std::uint32_t>(from), static_cast<std::uint32_t>(to), &length).empty());
+    return std::make_pair((a.nodes()[to].position_O - Vec2(14.0, 0.05)).norm(), length);
+  };
+  const auto [end_full, length_full] = far(full);
+  const auto [end_skip, length_skip] = far(area);
+  EXPECT_NEAR(end_skip, end_full, 0.3);
+  EXPECT_NEAR(length_skip, length_full, 0.3);
+  // A pinned submap is never left out; 1.0 leaves out only the wholly covered; bad values are refused.
+  int skipped_id = -1;
+  for (int id = 0; id < turn && skipped_id < 0; ++id)
+    if (!area.hasSubmap(id)) skipped_id = id;
+  area.build(s.topology, s.roadmap, &s.map, nullptr, {skipped_id});
+  EXPECT_TRUE(area.hasSubmap(skipped_id));
+  all.skip_covered = 1.0;
+  LocalArea strict(all);
+  strict.build(s.topology, s.roadmap, &s.map);
+  EXPECT_LE(strict.submapsSkipped(), area.submapsSkipped() + 1);
+  for (double bad : {-0.1, 1.5, std::nan("")}) {
+    all.skip_covered = bad;
+    EXPECT_THROW(LocalArea{all}, hitmap::Error) << bad;
+  }
 }
 
 TEST(LoopValidator, AcceptsARevisitAndRejectsACandidateBehindAWallNamingWhy) {
