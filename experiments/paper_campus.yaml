@@ -13,6 +13,7 @@ set:
   episode.drift.trans_noise_per_m: 0.01
   episode.drift.rot_noise_per_m: 0.002
   episode.goal_tolerance_m: 1.5
+  map.loops_per_submap: 0  # the paper's rule: every candidate handled (the default bounds them at 2 a submap)
 worlds:
   - world: scene:campus
     start: [2, 2, 0]

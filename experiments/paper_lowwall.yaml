@@ -8,6 +8,7 @@ max_frames: 1500
 seeds: [1]
 set:
   episode.place_recognition: true
+  map.loops_per_submap: 0  # the paper's rule: every candidate handled (the default bounds them at 2 a submap)
 worlds:
   - scene:lowwall
 planners:

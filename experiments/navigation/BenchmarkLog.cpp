@@ -82,8 +82,8 @@ std::vector<LogColumn> runColumns(const nlohmann::json& s) {
       {"seed INTEGER", get("seed")},
   };
   for (const char* key : {"frames", "collisions", "loops_detected", "loops_accepted", "loops_rejected", "loops_false",
-                          "loops_false_accepted", "loops_true_rejected", "loops_skipped", "waypoints_reached", "map_bytes_peak", "map_bytes_final", "active_bytes_peak", "reversals", "vertices",
-                          "submaps"})
+                          "loops_false_accepted", "loops_true_rejected", "loops_skipped", "waypoints_reached",
+                          "map_bytes_peak", "map_bytes_final", "active_bytes_peak", "reversals", "vertices", "submaps"})
     run.push_back({spaced(key) + " INTEGER", get(key)});
   for (const char* key : {"sim_time_s", "path_length_m", "optimal_length_m", "final_distance_m", "frame_ms_p50",
                           "frame_ms_p95", "frame_ms_max", "real_time_factor"})

@@ -167,7 +167,7 @@ nlohmann::json runSummary(const RunInfo& info, const std::vector<FrameRecord>& f
       {"loops_detected", map.topology().loops().size()},
       {"loops_accepted", accepted},
       {"loops_rejected", rejected},
-      {"loops_false", false_loops},            // checked candidates the ground truth calls false (labelLoops)
+      {"loops_false", false_loops},  // checked candidates the ground truth calls false (labelLoops)
       {"loops_false_accepted", false_accepted},
       {"loops_true_rejected", true_rejected},
       {"loops_skipped", map.skippedLoops()},  // map.loops_per_submap's budget used up

@@ -28,7 +28,8 @@ void bindParams(io::ParamTable& table, const std::string& prefix, HiTMap::Params
   topology::bindParams(table, io::ParamTable::join(prefix, "loops"), p.loops);
   HITMAP_PARAM(table, prefix, p, correct_on_loop, "solve the pose graph after each loop candidate");
   HITMAP_PARAM(table, prefix, p, check_loops, "the connectivity check of loop candidates (false: accept every candidate)");
-  HITMAP_PARAM(table, prefix, p, loops_per_submap, "accepted loops per current submap; further candidates there are skipped (0: no limit)");
+  HITMAP_PARAM(table, prefix, p, loops_per_submap,
+               "accepted loops per current submap; further candidates there are skipped (0: no limit)");
 }
 
 }  // namespace hitmap

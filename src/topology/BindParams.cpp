@@ -28,7 +28,8 @@ void bindParams(io::ParamTable& t, const std::string& prefix, LocalArea::Params&
   HITMAP_PARAM(t, prefix, p, window_submaps, "also merge the submaps that reach into the local map's window");
   HITMAP_PARAM(t, prefix, p, max_submaps, "at most this many submaps merged, the newest first after the current (0: no limit)");
   HITMAP_PARAM(t, prefix, p, skip_covered,
-               "leave out a submap this fraction of whose vertices lie in cells of the live roadmap or of a submap chosen before (0: off)");
+               "leave out a submap when this fraction of its vertices has a later pass's vertex within a lattice "
+               "cell (0: off)");
 }
 
 void bindParams(io::ParamTable& t, const std::string& prefix, LoopValidator::Params& p) {

@@ -54,7 +54,8 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
   if (skipping) {
     const auto first = topology.submap(0);
     cover_interval = first->cellsPerInterval() * first->resolution();
-    gap = static_cast<int>(std::ceil(map->grid.size * map->grid.resolution_m / topology.params().submap_interval_m)) + 1;
+    gap =
+        static_cast<int>(std::ceil(map->grid.size * map->grid.resolution_m / topology.params().submap_interval_m)) + 1;
     for (const roadmap::RoadmapVertex& v : live.vertices()) cover(v.position_O, topology.currentId() + 1);
   }
   auto isPinned = [&](int id) { return std::find(pinned.begin(), pinned.end(), id) != pinned.end(); };
@@ -97,7 +98,8 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
     std::vector<int> order = topology.within(topology.currentId(), params_.hops, &hop);
     for (std::size_t begin = 1, end = 1; begin < order.size(); begin = end) {
       while (end < order.size() && hop[end] == hop[begin]) ++end;
-      std::reverse(order.begin() + static_cast<std::ptrdiff_t>(begin), order.begin() + static_cast<std::ptrdiff_t>(end));
+      std::reverse(order.begin() + static_cast<std::ptrdiff_t>(begin),
+                   order.begin() + static_cast<std::ptrdiff_t>(end));
     }
     for (int id : order) {
       if (submaps_.size() >= cap) break;
@@ -408,8 +410,10 @@ std::vector<std::uint8_t> LocalArea::reachableFrom(const std::vector<Start>& sta
 
 std::size_t LocalArea::memoryBytes() const {
   return sizeof(*this) + nodes_.capacity() * sizeof(LocalAreaNode) + edges_.capacity() * sizeof(LocalAreaEdge) +
-         submaps_.capacity() * sizeof(int) + merged_.capacity() +
-         covered_.bucket_count() * sizeof(void*) + covered_.size() * (sizeof(std::pair<std::uint64_t, int>) + sizeof(void*)) + base_.capacity() * sizeof(std::uint32_t) + (offsets_.capacity() + incident_.capacity()) * sizeof(std::uint32_t);
+         submaps_.capacity() * sizeof(int) + merged_.capacity() + covered_.bucket_count() * sizeof(void*) +
+         covered_.size() * (sizeof(std::pair<std::uint64_t, int>) + sizeof(void*)) +
+         base_.capacity() * sizeof(std::uint32_t) +
+         (offsets_.capacity() + incident_.capacity()) * sizeof(std::uint32_t);
 }
 
 }  // namespace hitmap::topology

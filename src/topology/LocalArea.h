@@ -89,7 +89,7 @@ class LocalArea {
   const std::vector<LocalAreaNode>& nodes() const { return nodes_; }
   const std::vector<LocalAreaEdge>& edges() const { return edges_; }
   const std::vector<int>& submaps() const { return submaps_; }  // merged, the current one first
-  std::size_t submapsSkipped() const { return skipped_; }        // left out by Params::skip_covered
+  std::size_t submapsSkipped() const { return skipped_; }       // left out by Params::skip_covered
   bool hasSubmap(int id) const;
   std::size_t frontiersCleared() const { return cleared_; }
   // Edges of node n: edges()[incident(n)[m]] for m in [0, degree).

@@ -107,6 +107,23 @@ struct Drive {
   }
 };
 
+// Lidar, odometry drift (0.01 m/sqrt(m), 0.0015 rad/m heading bias) and place recognition within 5 m: the drifted
+// campus runs.
+DriveOptions driftedLidarWithPlaceRecognition(std::uint64_t seed) {
+  DriveOptions o;
+  o.lidar = true;
+  o.seed = seed;
+  o.drift.trans_noise_per_m = 0.01;
+  o.drift.rot_noise_per_m = 0.002;
+  o.drift.yaw_bias_per_m = 0.0015;
+  o.place_recognition = true;
+  o.recognizer.radius_m = 5.0;
+  o.recognizer.exclude_recent = 3;
+  o.recognizer.xy_noise_m = 0.05;
+  o.recognizer.yaw_noise_rad = 0.01;
+  return o;
+}
+
 std::vector<Pose2> routePoses(const hitmap::world::World& world, const std::vector<Vec2>& waypoints, double step_m) {
   return hitmap::test::posesAlong(hitmap::test::groundTruthRoute(world, waypoints, 0.3), step_m);
 }
@@ -255,17 +272,7 @@ TEST(HiTMap, DriftedCampusRunWithLoopsEndsWithAnchorErrorsFiveTimesSmaller) {
   for (const Vec2& p : std::vector<Vec2>{{20.6, 2.3}, {39.5, 2.3}, {39.5, 22.6}, {20.6, 22.6}, {20.6, 2.3}})
     waypoints.push_back(p);
   const auto poses = routePoses(d.world, waypoints, 0.25);
-  DriveOptions o;
-  o.lidar = true;
-  o.seed = seed;
-  o.drift.trans_noise_per_m = 0.01;
-  o.drift.rot_noise_per_m = 0.002;
-  o.drift.yaw_bias_per_m = 0.0015;
-  o.place_recognition = true;
-  o.recognizer.radius_m = 5.0;
-  o.recognizer.exclude_recent = 3;
-  o.recognizer.xy_noise_m = 0.05;
-  o.recognizer.yaw_noise_rad = 0.01;
+  const DriveOptions o = driftedLidarWithPlaceRecognition(seed);
 
   // Vertex positions in the anchor frames before each correction: a correction must not touch them.
   std::size_t corrections = 0;
@@ -296,17 +303,7 @@ TEST(HiTMap, ALoopBudgetPerSubmapSkipsTheCandidatesAfterItsAcceptedLoopsAndStill
   const std::vector<Vec2> lap = {{2.0, 2.3}, {20.6, 2.3}, {20.6, 22.6}, {2.0, 22.6}, {2.0, 2.3}};
   std::vector<Vec2> waypoints = lap;
   waypoints.insert(waypoints.end(), lap.begin() + 1, lap.end());
-  DriveOptions o;
-  o.lidar = true;
-  o.seed = seed;
-  o.drift.trans_noise_per_m = 0.01;
-  o.drift.rot_noise_per_m = 0.002;
-  o.drift.yaw_bias_per_m = 0.0015;
-  o.place_recognition = true;
-  o.recognizer.radius_m = 5.0;
-  o.recognizer.exclude_recent = 3;
-  o.recognizer.xy_noise_m = 0.05;
-  o.recognizer.yaw_noise_rad = 0.01;
+  const DriveOptions o = driftedLidarWithPlaceRecognition(seed);
   auto params = realParams();
   params.loops_per_submap = 0;
   Drive all("scene:campus", params);
@@ -323,7 +320,8 @@ TEST(HiTMap, ALoopBudgetPerSubmapSkipsTheCandidatesAfterItsAcceptedLoopsAndStill
       // Skipped only once the current submap has its one accepted loop.
       const int current = one.map->currentSubmap();
       const auto& loops = one.map->topology().loops();
-      EXPECT_EQ(std::count_if(loops.begin(), loops.end(), [&](const auto& l) { return l.to == current && l.accepted; }), 1);
+      EXPECT_EQ(std::count_if(loops.begin(), loops.end(), [&](const auto& l) { return l.to == current && l.accepted; }),
+                1);
       ++skips_checked;
     }
     skipped_before = one.map->skippedLoops();
@@ -340,15 +338,16 @@ TEST(HiTMap, ALoopBudgetPerSubmapSkipsTheCandidatesAfterItsAcceptedLoopsAndStill
   const auto meanError = [](const Drive& d) {
     double sum = 0.0;
     for (std::size_t s = 0; s < d.true_anchors.size(); ++s)
-      sum += (d.map->topology().anchorEstimate(static_cast<int>(s)).translation() - d.true_anchors[s].translation()).norm();
+      sum += (d.map->topology().anchorEstimate(static_cast<int>(s)).translation() - d.true_anchors[s].translation())
+                 .norm();
     return sum / static_cast<double>(d.true_anchors.size());
   };
   double before = 0.0;
   for (std::size_t s = 0; s < one.true_anchors.size(); ++s)
     before += (one.odom_anchors[s].translation() - one.true_anchors[s].translation()).norm();
   before /= static_cast<double>(one.true_anchors.size());
-  std::cout << "loop budget 1: " << one.loops << " of " << all.loops << " candidates handled (" << one.accepted << " vs "
-            << all.accepted << " accepted); mean anchor error " << before << " m before, " << meanError(one)
+  std::cout << "loop budget 1: " << one.loops << " of " << all.loops << " candidates handled (" << one.accepted
+            << " vs " << all.accepted << " accepted); mean anchor error " << before << " m before, " << meanError(one)
             << " m after (every loop: " << meanError(all) << " m)\n";
   EXPECT_LT(meanError(one), 1.5 * meanError(all) + 0.05);
   EXPECT_LT(meanError(one) * 3.0, before);

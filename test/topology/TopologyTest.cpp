@@ -417,7 +417,8 @@ TEST(LocalArea, SkipCoveredLeavesOutTheFirstPassWhereTheSecondCoversItAndKeepsTh
       const Vec2 p = s.topology.positionInOdometry(id, i);
       bool near = false;
       for (const hitmap::topology::LocalAreaNode& n : area.nodes())
-        near = near || ((n.ref.isLive() || n.ref.submap >= id + gap) && (n.position_O - p).cwiseAbs().maxCoeff() < 2 * 0.3);
+        near = near ||
+               ((n.ref.isLive() || n.ref.submap >= id + gap) && (n.position_O - p).cwiseAbs().maxCoeff() < 2 * 0.3);
       EXPECT_TRUE(near) << "vertex " << i << " of submap " << id << " at " << p.transpose();
     }
   }
