@@ -388,10 +388,10 @@ std::optional<HiTMapPlanner::FarTarget> HiTMapPlanner::farGoal(const HiTMap& map
     const auto& comp = graph.component(c);
     if (!beyond(map, area, c) || (centroids_O_[c] - goal_O).norm() > comp.radius_m + params_.goal_radius_m) continue;
     const auto submap = map.topology().submap(comp.submap);
-    const Pose2 T_O_M = map.topology().anchorInOdometry(comp.submap);
+    const PointTransform2 T_O_M(map.topology().anchorInOdometry(comp.submap));
     for (std::uint32_t i = 0; i < submap->vertexCount(); ++i) {
       if (graph.componentOf(comp.submap, i) != c) continue;
-      const Vec2 p = T_O_M * submap->positionInAnchor(i);
+      const Vec2 p = T_O_M(submap->positionInAnchor(i));
       const double d = (p - goal_O).norm();
       if (d <= best_d) {
         best_d = d;
@@ -406,9 +406,9 @@ std::vector<HiTMapPlanner::FarTarget> HiTMapPlanner::farFrontiers(const HiTMap& 
   std::vector<FarTarget> out;
   const auto& comp = map.components().component(c);
   const auto submap = map.topology().submap(comp.submap);
-  const Pose2 T_O_M = map.topology().anchorInOdometry(comp.submap);
+  const PointTransform2 T_O_M(map.topology().anchorInOdometry(comp.submap));
   for (std::uint32_t i : comp.frontiers)
-    if (map.topology().isFrontier(comp.submap, i)) out.push_back({c, i, T_O_M * submap->positionInAnchor(i)});
+    if (map.topology().isFrontier(comp.submap, i)) out.push_back({c, i, T_O_M(submap->positionInAnchor(i))});
   return out;
 }
 

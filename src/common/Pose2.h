@@ -49,4 +49,12 @@ struct Pose2 {
   }
 };
 
+// A Pose2 applied to many points, its cosine and sine computed once (Pose2 * p computes them per point): the same
+// results, bit for bit.
+struct PointTransform2 {
+  explicit PointTransform2(const Pose2& T) : c(std::cos(T.yaw)), s(std::sin(T.yaw)), x(T.x), y(T.y) {}
+  Vec2 operator()(const Vec2& p) const { return {x + c * p.x() - s * p.y(), y + s * p.x() + c * p.y()}; }
+  double c, s, x, y;
+};
+
 }  // namespace hitmap

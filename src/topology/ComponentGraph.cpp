@@ -109,10 +109,12 @@ std::int64_t ComponentGraph::componentOf(int submap, std::uint32_t index) const 
 
 void ComponentGraph::centroidsInOdometry(const Topology& topology, std::vector<Vec2>& out) const {
   out.resize(components_.size());
+  if (first_.empty()) return;
+  const Pose2 T_O_G = topology.odometryFromGraph();
   for (std::size_t s = 0; s < first_.size(); ++s) {
-    const Pose2 T_O_M = topology.anchorInOdometry(static_cast<int>(s));
+    const PointTransform2 T_O_M(T_O_G * topology.anchorEstimate(static_cast<int>(s)));
     const std::uint32_t end = s + 1 < first_.size() ? first_[s + 1] : static_cast<std::uint32_t>(components_.size());
-    for (std::uint32_t c = first_[s]; c < end; ++c) out[c] = T_O_M * components_[c].centroid_M;
+    for (std::uint32_t c = first_[s]; c < end; ++c) out[c] = T_O_M(components_[c].centroid_M);
   }
 }
 

@@ -59,15 +59,18 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
     for (const roadmap::RoadmapVertex& v : live.vertices()) cover(v.position_O, topology.currentId() + 1);
   }
   auto isPinned = [&](int id) { return std::find(pinned.begin(), pinned.end(), id) != pinned.end(); };
+  // Each submap's anchor in O (T_O_G * T_G_M) once per build: the window's test meets every component.
+  const Pose2 T_O_G = topology.submapCount() > 0 ? topology.odometryFromGraph() : Pose2();
+  auto anchorInO = [&](int id) { return T_O_G * topology.anchorEstimate(id); };
   // Merges id unless skip_covered leaves it out.
   auto choose = [&](int id) {
     const auto sm = topology.submap(id);
-    const Pose2 T_O_M = topology.anchorInOdometry(id);
+    const PointTransform2 T_O_M(anchorInO(id));
     if (skipping && id != topology.currentId() && !isPinned(id) && sm->vertexCount() > 0) {
       std::size_t inside = 0;
       bool frontier_uncovered = false;
       for (std::uint32_t i = 0; i < sm->vertexCount(); ++i) {
-        const Vec2 p = T_O_M * sm->positionInAnchor(i);
+        const Vec2 p = T_O_M(sm->positionInAnchor(i));
         // Covered: a later pass's vertex in its cell or one beside it (the passes' lattices are offset by the
         // corrections between them).
         bool near = false;
@@ -86,7 +89,7 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
       }
     }
     if (skipping)
-      for (std::uint32_t i = 0; i < sm->vertexCount(); ++i) cover(T_O_M * sm->positionInAnchor(i), id);
+      for (std::uint32_t i = 0; i < sm->vertexCount(); ++i) cover(T_O_M(sm->positionInAnchor(i)), id);
     merged_[id] = 1;
     submaps_.push_back(id);
   };
@@ -110,14 +113,19 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
     // The window's square in O; a submap joins when the box of one of its components, turned into O, meets it.
     const double size_m = map->grid.size * map->grid.resolution_m;
     const Vec2 lo = map->grid.origin_O, hi = lo + Vec2(size_m, size_m);
-    // Newest first (components are numbered submap after submap).
+    // Newest first (components are numbered submap after submap, so one anchor serves a run of them).
+    int anchor_of = -1;
+    PointTransform2 T_O_M{Pose2()};
     for (std::uint32_t c = static_cast<std::uint32_t>(components->componentCount()); c-- > 0 && submaps_.size() < cap;) {
       const ComponentGraph::Component& comp = components->component(c);
       if (merged_[comp.submap] != 0) continue;
-      const Pose2 T_O_M = topology.anchorInOdometry(comp.submap);
+      if (comp.submap != anchor_of) {
+        T_O_M = PointTransform2(anchorInO(comp.submap));
+        anchor_of = comp.submap;
+      }
       Vec2 box_lo = Vec2::Constant(std::numeric_limits<double>::infinity()), box_hi = -box_lo;
       for (const Vec2& corner : {comp.lo_M, comp.hi_M, Vec2(comp.lo_M.x(), comp.hi_M.y()), Vec2(comp.hi_M.x(), comp.lo_M.y())}) {
-        const Vec2 p = T_O_M * corner;
+        const Vec2 p = T_O_M(corner);
         box_lo = box_lo.cwiseMin(p);
         box_hi = box_hi.cwiseMax(p);
       }
@@ -151,10 +159,10 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
   base_.assign(topology.submapCount(), 0);
   for (int id : submaps_) {
     const auto s = topology.submap(id);
-    const Pose2 T_O_M = topology.anchorInOdometry(id);
+    const PointTransform2 T_O_M(anchorInO(id));
     base_[id] = static_cast<std::uint32_t>(nodes_.size());
     for (std::uint32_t i = 0; i < s->vertexCount(); ++i)
-      nodes_.push_back({VertexRef{id, i}, T_O_M * s->positionInAnchor(i), topology.isFrontier(id, i)});
+      nodes_.push_back({VertexRef{id, i}, T_O_M(s->positionInAnchor(i)), topology.isFrontier(id, i)});
     for (const auto& [a, b] : s->edges()) addEdge(base_[id] + a, base_[id] + b, LocalAreaEdgeKind::Submap);
   }
   auto nodeOfRef = [&](const VertexRef& r, std::uint32_t& out) {

@@ -42,8 +42,9 @@ LoopValidator::Result LoopValidator::validate(const Submap& candidate, const Pos
   const std::vector<std::uint32_t> reachable_list = live.component(start);
   const std::unordered_set<std::uint32_t> reachable(reachable_list.begin(), reachable_list.end());
 
+  const PointTransform2 to_O(T_O_M);
   for (std::uint32_t i = 0; i < candidate.vertexCount(); ++i) {
-    const Vec2 p = T_O_M * candidate.positionInAnchor(i);
+    const Vec2 p = to_O(candidate.positionInAnchor(i));
     int ix = 0, iy = 0;
     if (!map.grid.cellOf(p, ix, iy)) continue;
     ++r.placed;

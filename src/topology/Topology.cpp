@@ -200,8 +200,13 @@ std::vector<int> Topology::within(int id, int hops, std::vector<int>* hop_counts
 
 Pose2 Topology::anchorInOdometry(int id) const {
   submap(id);
+  return odometryFromGraph() * graph_.anchor(id);
+}
+
+Pose2 Topology::odometryFromGraph() const {
   const int c = currentId();
-  return submaps_[c]->anchorOdometry() * graph_.anchor(c).inverse() * graph_.anchor(id);
+  if (c < 0) throw Error("Topology: no submap yet");
+  return submaps_[c]->anchorOdometry() * graph_.anchor(c).inverse();
 }
 
 Vec2 Topology::positionInOdometry(int id, std::uint32_t index) const {

@@ -116,6 +116,8 @@ class Topology {
 
   // T_O_Mi as the local map sees it now (see the class comment), and the pose graph's estimate T_G_Mi.
   Pose2 anchorInOdometry(int id) const;
+  // T_O_G: anchorInOdometry(id) == odometryFromGraph() * anchorEstimate(id), for many ids at once.
+  Pose2 odometryFromGraph() const;
   const Pose2& anchorEstimate(int id) const { return graph_.anchor(id); }
   // A frozen vertex's position in O now.
   Vec2 positionInOdometry(int submap, std::uint32_t index) const;
