@@ -69,7 +69,10 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
     if (skipping && id != topology.currentId() && !isPinned(id) && sm->vertexCount() > 0) {
       std::size_t inside = 0;
       bool frontier_uncovered = false;
-      for (std::uint32_t i = 0; i < sm->vertexCount(); ++i) {
+      // Past this many uncovered vertices (or one uncovered frontier) the submap is merged: stop looking.
+      const double n = static_cast<double>(sm->vertexCount());
+      const double may_miss = n - params_.skip_covered * n;
+      for (std::uint32_t i = 0; i < sm->vertexCount() && !frontier_uncovered && i - inside <= may_miss; ++i) {
         const Vec2 p = T_O_M(sm->positionInAnchor(i));
         // Covered: a later pass's vertex in its cell or one beside it (the passes' lattices are offset by the
         // corrections between them).
