@@ -30,6 +30,8 @@ void bindParams(io::ParamTable& t, const std::string& prefix, LocalArea::Params&
   HITMAP_PARAM(t, prefix, p, skip_covered,
                "leave out a submap when this fraction of its vertices has a later pass's vertex within a lattice "
                "cell (0: off)");
+  HITMAP_PARAM(t, prefix, p, skip_covered_after_m,
+               "skip_covered: the least travel between a submap and the pass covering it");
 }
 
 void bindParams(io::ParamTable& t, const std::string& prefix, LoopValidator::Params& p) {

@@ -23,6 +23,9 @@ LocalArea::LocalArea(const Params& params) : params_(params) {
   if (params.max_submaps < 0) throw Error("LocalArea: max_submaps must be >= 0, got " + std::to_string(params.max_submaps));
   if (!(params.skip_covered >= 0.0 && params.skip_covered <= 1.0))
     throw Error("LocalArea: skip_covered must be in [0, 1], got " + std::to_string(params.skip_covered));
+  if (!(params.skip_covered_after_m >= 0.0 && std::isfinite(params.skip_covered_after_m)))
+    throw Error("LocalArea: skip_covered_after_m must be finite and >= 0, got " +
+                std::to_string(params.skip_covered_after_m));
 }
 
 void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const map::OccupancyGrid* map,
@@ -37,8 +40,8 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
 
   // skip_covered's lattice cells, each with the newest submap holding a vertex in it (the live roadmap counts as
   // the submap after the current one). A cell covers a submap only for a later pass: a submap at least `gap` ids
-  // newer, more travel than the window spans (consecutive submaps overlap: the roadmap freezes a vertex whose bin
-  // changed while the robot is still beside it).
+  // newer, skip_covered_after_m of travel and more than the window spans (consecutive submaps overlap: the roadmap
+  // freezes a vertex whose bin changed while the robot is still beside it).
   const bool skipping = params_.skip_covered > 0.0 && map != nullptr && topology.submapCount() > 0;
   covered_.clear();
   double cover_interval = 0.0;
@@ -54,8 +57,9 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
   if (skipping) {
     const auto first = topology.submap(0);
     cover_interval = first->cellsPerInterval() * first->resolution();
-    gap =
-        static_cast<int>(std::ceil(map->grid.size * map->grid.resolution_m / topology.params().submap_interval_m)) + 1;
+    const double interval_m = topology.params().submap_interval_m;
+    gap = std::max(static_cast<int>(std::ceil(map->grid.size * map->grid.resolution_m / interval_m)) + 1,
+                   static_cast<int>(std::ceil(params_.skip_covered_after_m / interval_m)));
     for (const roadmap::RoadmapVertex& v : live.vertices()) cover(v.position_O, topology.currentId() + 1);
   }
   auto isPinned = [&](int id) { return std::find(pinned.begin(), pinned.end(), id) != pinned.end(); };

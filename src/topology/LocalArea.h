@@ -67,13 +67,17 @@ class LocalArea {
     // merged, and their frontiers cleared, on the laps before, and the component graph still routes through them.
     int max_submaps = 12;
     // Leave out a submap when at least this fraction of its vertices have a vertex of a later pass within a lattice
-    // cell (their cell or one beside it): of the live roadmap or of a submap chosen before it and newer by more
-    // travel than the window spans (0: off). Neither the current submap, a pinned one, nor one with a frontier
-    // vertex not so covered is left out; a left-out one does not count against max_submaps. Where a patrol drives
-    // past a place on every lap, each lap's submap there covers the one before: without this the local area fills
-    // up to its cap with them (the soak: 1.89x its first lap's bytes). Off by default: in the exploration worlds
-    // it costs frames (a revisit's older submaps hold joins the newer pass lacks).
-    double skip_covered = 0.0;
+    // cell (their cell or one beside it): of the live roadmap or of a submap chosen before it, newer by at least
+    // skip_covered_after_m of travel (and by more than the window spans) (0: off). Neither the current submap, a
+    // pinned one, nor one with a frontier vertex not so covered is left out; a left-out one does not count against
+    // max_submaps. Where a patrol drives past a place on every lap, each lap's submap there covers the one before:
+    // without this the local area fills up to its cap with them (the soak: 1.89x its first lap's bytes).
+    double skip_covered = 0.9;
+    // A shorter return (backtracking, exploring round a block) keeps the earlier submaps: in the exploration worlds
+    // leaving those out cost frames (22-run sweep, sim profile, at 10 m: slopes 742 -> 748-755 frames, rooms seed 4
+    // goal -> timeout; at 60 m one campus patrol 1983 -> 2017; at 120 m only a bug-trap run that times out either
+    // way drives differently). The soak's lap is 400 m.
+    double skip_covered_after_m = 120.0;
   };
 
   explicit LocalArea(const Params& params);

@@ -378,7 +378,7 @@ TEST(LocalArea, APinnedSubmapTakesTheLastPlaceUnderTheCap) {
   EXPECT_EQ(near.submaps(), (std::vector<int>{current, current - 1}));
 }
 
-TEST(LocalArea, SkipCoveredLeavesOutTheFirstPassWhereTheSecondCoversItAndKeepsThePath) {
+TEST(LocalArea, SkipCoveredLeavesOutTheFirstPassWhereALaterOneCoversItAndKeepsThePath) {
   // Out east 12 m and back over the same open strip, a submap every 1.5 m: the way back freezes the same lattice
   // bins again.
   Topology::Params every_1_5_m;
@@ -396,11 +396,17 @@ TEST(LocalArea, SkipCoveredLeavesOutTheFirstPassWhereTheSecondCoversItAndKeepsTh
   const int current = s.topology.currentId();
   ASSERT_GT(current, turn + 2);
   LocalArea::Params all{1000, false, true, false, 0};  // every hop, no window submaps, no cap
+  all.skip_covered = 0.0;
   LocalArea full(all);
   full.build(s.topology, s.roadmap, &s.map);
   ASSERT_EQ(full.submaps().size(), s.topology.submapCount());
   EXPECT_EQ(full.submapsSkipped(), 0u);
+  // By default a pass covers a submap 120 m of travel after it: none here (12 m out, 12 m back).
   all.skip_covered = 0.9;
+  LocalArea by_default(all);
+  by_default.build(s.topology, s.roadmap, &s.map);
+  EXPECT_EQ(by_default.submapsSkipped(), 0u);
+  all.skip_covered_after_m = 0.0;
   LocalArea area(all);
   area.build(s.topology, s.roadmap, &s.map);
   // gap: ceil(5 m window / 1.5 m between submaps) + 1 = 5 ids between a submap and a pass that covers it.
@@ -451,6 +457,11 @@ TEST(LocalArea, SkipCoveredLeavesOutTheFirstPassWhereTheSecondCoversItAndKeepsTh
   EXPECT_LE(strict.submapsSkipped(), area.submapsSkipped() + 1);
   for (double bad : {-0.1, 1.5, std::nan("")}) {
     all.skip_covered = bad;
+    EXPECT_THROW(LocalArea{all}, hitmap::Error) << bad;
+  }
+  all.skip_covered = 0.9;
+  for (double bad : {-1.0, std::nan(""), HUGE_VAL}) {
+    all.skip_covered_after_m = bad;
     EXPECT_THROW(LocalArea{all}, hitmap::Error) << bad;
   }
 }
