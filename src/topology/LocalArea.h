@@ -74,7 +74,7 @@ class LocalArea {
     // without this the local area fills up to its cap with them (the soak: 1.89x its first lap's bytes).
     double skip_covered = 0.9;
     // A shorter return (backtracking, exploring round a block) keeps the earlier submaps: in the exploration worlds
-    // leaving those out cost frames (22-run sweep, sim profile, at 30 m: slopes 742 -> 748-755 frames, rooms seed 4
+    // leaving those out cost frames (22-run sweep: at 30 m slopes 742 -> 748-755 frames, rooms seed 4
     // goal -> timeout; at 60 m one campus patrol 1983 -> 2017; at 120 m only a bug-trap run that times out either
     // way drives differently). The soak's lap is 400 m.
     double skip_covered_after_m = 120.0;
