@@ -30,10 +30,7 @@ struct Pose2 {
     return {x + c * other.x - s * other.y, y + s * other.x + c * other.y, wrapAngle(yaw + other.yaw)};
   }
 
-  Vec2 operator*(const Vec2& p) const {
-    const double c = std::cos(yaw), s = std::sin(yaw);
-    return {x + c * p.x() - s * p.y(), y + s * p.x() + c * p.y()};
-  }
+  Vec2 operator*(const Vec2& p) const;  // PointTransform2(*this)(p)
 
   Pose2 inverse() const {
     const double c = std::cos(yaw), s = std::sin(yaw);
@@ -49,12 +46,14 @@ struct Pose2 {
   }
 };
 
-// A Pose2 applied to many points, its cosine and sine computed once (Pose2 * p computes them per point): the same
+// A Pose2 applied to many points, its cosine and sine computed once (Pose2 * p makes one per point): the same
 // results, bit for bit.
 struct PointTransform2 {
   explicit PointTransform2(const Pose2& T) : c(std::cos(T.yaw)), s(std::sin(T.yaw)), x(T.x), y(T.y) {}
   Vec2 operator()(const Vec2& p) const { return {x + c * p.x() - s * p.y(), y + s * p.x() + c * p.y()}; }
   double c, s, x, y;
 };
+
+inline Vec2 Pose2::operator*(const Vec2& p) const { return PointTransform2(*this)(p); }
 
 }  // namespace hitmap

@@ -7,6 +7,17 @@
 
 namespace hitmap {
 
+namespace {
+// Accepted loops of the current submap: the records at the end of the list (each is recorded to the submap
+// current when it was handled, and records are appended).
+int acceptedLoopsOf(const topology::Topology& topology, int current) {
+  int accepted = 0;
+  const auto& loops = topology.loops();
+  for (auto it = loops.rbegin(); it != loops.rend() && it->to == current; ++it) accepted += it->accepted;
+  return accepted;
+}
+}  // namespace
+
 HiTMap::HiTMap(const Params& params)
     : params_(params),
       mapper_(params.mapper),
@@ -36,7 +47,6 @@ const HiTMapFrame& HiTMap::update(const pcl::PointCloud<pcl::PointXYZ>& cloud_S,
   stage = Timer();
   frame_.new_submap = topology_.advance(T_O_B, frame_.frame, k, res);
   frame_.submap_id = topology_.currentId();
-  if (frame_.new_submap) current_loops_accepted_ = 0;
   const double advance_ms = stage.elapsedMs();
 
   stage = Timer();
@@ -52,7 +62,8 @@ const HiTMapFrame& HiTMap::update(const pcl::PointCloud<pcl::PointXYZ>& cloud_S,
   // met after the current submap's budget is used up is skipped (and counted once).
   const bool handle = candidate && candidate->submap_id >= 0 && candidate->submap_id < frame_.submap_id &&
                       loops_seen_.insert({candidate->submap_id, frame_.submap_id}).second;
-  const bool budget_left = params_.loops_per_submap == 0 || current_loops_accepted_ < params_.loops_per_submap;
+  const bool budget_left =
+      params_.loops_per_submap == 0 || acceptedLoopsOf(topology_, frame_.submap_id) < params_.loops_per_submap;
   if (handle && !budget_left) ++skipped_loops_;
   if (handle && budget_left) {
     stage = Timer();
@@ -70,7 +81,6 @@ const HiTMapFrame& HiTMap::update(const pcl::PointCloud<pcl::PointXYZ>& cloud_S,
     record.connections = check.connections;
     record.reason = check.accepted || params_.check_loops ? check.reason : "not checked (" + check.reason + ")";
     topology_.addLoop(record, T_Mi_Mc, check.links);
-    current_loops_accepted_ += record.accepted;
     frame_.loop = record;
     frame_.loop_ms = stage.elapsedMs();
     if (params_.correct_on_loop) {

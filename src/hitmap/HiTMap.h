@@ -127,7 +127,6 @@ class HiTMap {
   topology::LocalArea local_area_;
   topology::LoopValidator loop_validator_;
   std::set<std::pair<int, int>> loops_seen_;
-  int current_loops_accepted_ = 0;  // accepted loops of the current submap
   std::size_t skipped_loops_ = 0;
   HiTMapFrame frame_;
   std::uint32_t frame_count_ = 0;

@@ -36,7 +36,7 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
   cleared_ = 0;
   skipped_ = 0;
   const std::size_t cap = params_.max_submaps > 0 ? static_cast<std::size_t>(params_.max_submaps) : topology.submapCount();
-  merged_.assign(topology.submapCount(), 0);  // per submap id: 1 merged, 2 left out by skip_covered
+  merged_.assign(topology.submapCount(), kNotMerged);
 
   // skip_covered's lattice cells, each with the newest submap holding a vertex in it (the live roadmap counts as
   // the submap after the current one). A cell covers a submap only for a later pass: a submap at least `gap` ids
@@ -90,14 +90,14 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
         frontier_uncovered = frontier_uncovered || (!near && topology.isFrontier(id, i));
       }
       if (!frontier_uncovered && static_cast<double>(inside) >= params_.skip_covered * sm->vertexCount()) {
-        merged_[id] = 2;
+        merged_[id] = kLeftOut;
         ++skipped_;
         return;
       }
     }
     if (skipping)
       for (std::uint32_t i = 0; i < sm->vertexCount(); ++i) cover(T_O_M(sm->positionInAnchor(i)), id);
-    merged_[id] = 1;
+    merged_[id] = kMerged;
     submaps_.push_back(id);
   };
 
@@ -125,7 +125,7 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
     PointTransform2 T_O_M{Pose2()};
     for (std::uint32_t c = static_cast<std::uint32_t>(components->componentCount()); c-- > 0 && submaps_.size() < cap;) {
       const ComponentGraph::Component& comp = components->component(c);
-      if (merged_[comp.submap] != 0) continue;
+      if (merged_[comp.submap] != kNotMerged) continue;
       if (comp.submap != anchor_of) {
         T_O_M = PointTransform2(anchorInO(comp.submap));
         anchor_of = comp.submap;
@@ -145,11 +145,11 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
   std::size_t replace = submaps_.size();
   for (int id : pinned) {
     if (submaps_.size() < cap) break;
-    if (id < 0 || id >= static_cast<int>(merged_.size()) || merged_[id] == 1) continue;
+    if (id < 0 || id >= static_cast<int>(merged_.size()) || merged_[id] == kMerged) continue;
     if (replace <= 1) break;  // only the current one left
-    merged_[submaps_[--replace]] = 0;
+    merged_[submaps_[--replace]] = kNotMerged;
     submaps_[replace] = id;
-    merged_[id] = 1;
+    merged_[id] = kMerged;
   }
 
   // Live vertices first, then each merged submap's vertices in one block.
@@ -379,7 +379,7 @@ std::int64_t LocalArea::nodeOf(int submap, std::uint32_t index) const {
 }
 
 bool LocalArea::hasSubmap(int id) const {
-  return id >= 0 && static_cast<std::size_t>(id) < merged_.size() && merged_[id] == 1;
+  return id >= 0 && static_cast<std::size_t>(id) < merged_.size() && merged_[id] == kMerged;
 }
 
 void LocalArea::costsFrom(const std::vector<Start>& starts, std::vector<double>& cost,

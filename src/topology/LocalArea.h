@@ -133,7 +133,8 @@ class LocalArea {
   std::vector<LocalAreaNode> nodes_;
   std::vector<LocalAreaEdge> edges_;
   std::vector<int> submaps_;
-  std::vector<std::uint8_t> merged_;  // per submap id: in submaps_
+  enum : std::uint8_t { kNotMerged = 0, kMerged = 1, kLeftOut = 2 };  // merged_'s states (kLeftOut: skip_covered)
+  std::vector<std::uint8_t> merged_;                                  // per submap id
   std::vector<std::uint32_t> base_;   // per submap id: node index of its vertex 0 (when merged)
   std::vector<std::uint32_t> offsets_, incident_;
   std::size_t cleared_ = 0;

@@ -446,15 +446,17 @@ TEST(LocalArea, SkipCoveredLeavesOutTheFirstPassWhereALaterOneCoversItAndKeepsTh
   EXPECT_NEAR(end_skip, end_full, 0.3);
   EXPECT_NEAR(length_skip, length_full, 0.3);
   // A pinned submap is never left out; 1.0 leaves out only the wholly covered; bad values are refused.
+  const std::size_t skipped_at_0_9 = area.submapsSkipped();
   int skipped_id = -1;
   for (int id = 0; id < turn && skipped_id < 0; ++id)
     if (!area.hasSubmap(id)) skipped_id = id;
   area.build(s.topology, s.roadmap, &s.map, nullptr, {skipped_id});
   EXPECT_TRUE(area.hasSubmap(skipped_id));
+  EXPECT_EQ(area.submapsSkipped(), skipped_at_0_9 - 1);
   all.skip_covered = 1.0;
   LocalArea strict(all);
   strict.build(s.topology, s.roadmap, &s.map);
-  EXPECT_LE(strict.submapsSkipped(), area.submapsSkipped() + 1);
+  EXPECT_LE(strict.submapsSkipped(), skipped_at_0_9);
   for (double bad : {-0.1, 1.5, std::nan("")}) {
     all.skip_covered = bad;
     EXPECT_THROW(LocalArea{all}, hitmap::Error) << bad;
