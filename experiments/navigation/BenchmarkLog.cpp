@@ -81,9 +81,10 @@ std::vector<LogColumn> runColumns(const nlohmann::json& s) {
       {"termination ENUM", std::to_string(index)},
       {"seed INTEGER", get("seed")},
   };
-  for (const char* key : {"frames", "collisions", "loops_detected", "loops_accepted", "loops_rejected", "loops_false",
-                          "loops_false_accepted", "loops_true_rejected", "loops_skipped", "waypoints_reached",
-                          "map_bytes_peak", "map_bytes_final", "active_bytes_peak", "reversals", "vertices", "submaps"})
+  for (const char* key :
+       {"frames", "collisions", "loops_detected", "loops_accepted", "loops_rejected", "loops_false",
+        "loops_false_accepted", "loops_true_rejected", "loops_skipped", "waypoints_reached", "map_bytes_peak",
+        "map_bytes_final", "active_bytes_peak", "reversals", "vertices", "submaps", "submaps_retired"})
     run.push_back({spaced(key) + " INTEGER", get(key)});
   for (const char* key : {"sim_time_s", "path_length_m", "optimal_length_m", "final_distance_m", "frame_ms_p50",
                           "frame_ms_p95", "frame_ms_max", "real_time_factor"})

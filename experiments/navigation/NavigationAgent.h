@@ -42,6 +42,7 @@ class NavigationAgent : public sim::Agent {
   sim::AgentCommand step(const sim::AgentInput& input) override;
   int currentSubmap() const override { return map_->currentSubmap(); }
   bool startedSubmap() const override { return map_->lastFrame().new_submap; }
+  std::vector<int> retiredSubmaps() const override { return map_->retiredThisFrame(); }
 
   HiTMap& map() { return *map_; }
   const planners::Plan& lastPlan() const { return plan_; }

@@ -170,7 +170,8 @@ nlohmann::json runSummary(const RunInfo& info, const std::vector<FrameRecord>& f
       {"loops_false", false_loops},  // checked candidates the ground truth calls false (labelLoops)
       {"loops_false_accepted", false_accepted},
       {"loops_true_rejected", true_rejected},
-      {"loops_skipped", map.skippedLoops()},  // map.loops_per_submap's budget used up
+      {"loops_skipped", map.skippedLoops()},               // map.loops_per_submap's budget used up, or a retired submap
+      {"submaps_retired", map.topology().retiredCount()},  // map.retire_covered
       {"map_bytes_peak", peak},
       {"map_bytes_final", last.totalBytes()},
       {"active_bytes_peak", active_peak},

@@ -58,6 +58,7 @@ class RunRecorder : public sim::Agent {
   sim::AgentCommand step(const sim::AgentInput& input) override;
   int currentSubmap() const override { return agent_.currentSubmap(); }
   bool startedSubmap() const override { return agent_.startedSubmap(); }
+  std::vector<int> retiredSubmaps() const override { return agent_.retiredSubmaps(); }
 
   void finish(const sim::EpisodeResult& result);
   const std::vector<FrameRecord>& frames() const { return frames_; }

@@ -34,6 +34,7 @@ const HiTMapFrame& HiTMap::update(const pcl::PointCloud<pcl::PointXYZ>& cloud_S,
   Timer total;
   frame_ = HiTMapFrame();
   frame_.frame = ++frame_count_;
+  retired_this_frame_.clear();
   frame_.local = mapper_.update(cloud_S, T_O_S, T_O_B, base_z_O);
 
   Timer stage;
@@ -59,11 +60,13 @@ const HiTMapFrame& HiTMap::update(const pcl::PointCloud<pcl::PointXYZ>& cloud_S,
   frame_.topology_ms = advance_ms + stage.elapsedMs();
 
   // A candidate is handled once per pair (candidate submap, current submap); under loops_per_submap, a pair
-  // met after the current submap's budget is used up is skipped (and counted once).
+  // met after the current submap's budget is used up is skipped (and counted once), as is one in a retired
+  // submap (no roadmap left to check it against).
   const bool handle = candidate && candidate->submap_id >= 0 && candidate->submap_id < frame_.submap_id &&
                       loops_seen_.insert({candidate->submap_id, frame_.submap_id}).second;
   const bool budget_left =
-      params_.loops_per_submap == 0 || acceptedLoopsOf(topology_, frame_.submap_id) < params_.loops_per_submap;
+      (params_.loops_per_submap == 0 || acceptedLoopsOf(topology_, frame_.submap_id) < params_.loops_per_submap) &&
+      !(handle && topology_.isRetired(candidate->submap_id));
   if (handle && !budget_left) ++skipped_loops_;
   if (handle && budget_left) {
     stage = Timer();
@@ -99,6 +102,12 @@ const HiTMapFrame& HiTMap::update(const pcl::PointCloud<pcl::PointXYZ>& cloud_S,
 
 const topology::LocalArea& HiTMap::localArea() {
   local_area_.build(topology_, roadmap_, &occupancy_, &components_, pinned_submaps_);
+  if (params_.retire_covered)
+    for (int id : local_area_.submapsCoveredForGood()) {
+      topology_.retire(id);
+      components_.retire(id);
+      retired_this_frame_.push_back(id);
+    }
   components_.pruneFrontiers(topology_, local_area_.submaps());
   return local_area_;
 }

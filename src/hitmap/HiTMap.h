@@ -80,6 +80,12 @@ class HiTMap {
     // candidates do not count, so a false candidate never uses up a place's budget. 2: the 22-run sweep is as with
     // no limit (one campus run 6 frames longer); the soak's corrections 2067 -> 907.
     int loops_per_submap = 2;
+    // A submap the local area leaves out as covered by a later pass (local_area.skip_covered) is retired for good
+    // (Topology::retire): its roadmap leaves the stored layer and the component graph, its anchor and loop
+    // constraints stay in the pose graph. A patrol then keeps about one lap of roadmap, not one per lap. Loop
+    // candidates in a retired submap are skipped (counted by skippedLoops()); a place recognizer should forget
+    // its keyframes (retiredThisFrame()).
+    bool retire_covered = true;
   };
 
   explicit HiTMap(const Params& params);
@@ -110,8 +116,10 @@ class HiTMap {
   // continues into.
   void setPinnedSubmaps(const std::vector<int>& ids) { pinned_submaps_ = ids; }
 
-  // Loop candidates skipped under Params::loops_per_submap so far.
+  // Loop candidates skipped so far: under Params::loops_per_submap, or in a retired submap.
   std::size_t skippedLoops() const { return skipped_loops_; }
+  // Submaps retired (Params::retire_covered) by the localArea() calls since the last update().
+  const std::vector<int>& retiredThisFrame() const { return retired_this_frame_; }
 
   HiTMapMemory memory() const;
 
@@ -128,6 +136,7 @@ class HiTMap {
   topology::LoopValidator loop_validator_;
   std::set<std::pair<int, int>> loops_seen_;
   std::size_t skipped_loops_ = 0;
+  std::vector<int> retired_this_frame_;
   HiTMapFrame frame_;
   std::uint32_t frame_count_ = 0;
 };

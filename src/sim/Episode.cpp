@@ -169,6 +169,7 @@ EpisodeResult runLoop(const world::World& world, const Pose2& start_W, const std
     if (p.place_recognition && agent.currentSubmap() >= 0) in.loop_candidate = recognizer.query(agent.currentSubmap(), T_W_B);
     const AgentCommand cmd = agent.step(in);
     if (agent.startedSubmap()) recognizer.addKeyframe(agent.currentSubmap(), T_W_B);
+    for (int id : agent.retiredSubmaps()) recognizer.removeKeyframes(id);
     if (cmd.give_up) {
       r.termination = Termination::GaveUp;
       return r;

@@ -48,6 +48,9 @@ class Agent {
   // the simulator keeps a place-recognition keyframe per submap.
   virtual int currentSubmap() const { return -1; }
   virtual bool startedSubmap() const { return false; }
+  // Submaps the agent's map retired in the last step (HiTMap::Params::retire_covered): the simulator drops their
+  // keyframes, as a robot's place recognition forgets the places its map no longer holds.
+  virtual std::vector<int> retiredSubmaps() const { return {}; }
 };
 
 enum class Termination { Goal, Collision, Timeout, Stuck, GaveUp };

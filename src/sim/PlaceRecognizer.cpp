@@ -1,5 +1,6 @@
 #include "hitmap/sim/PlaceRecognizer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -31,6 +32,12 @@ void PlaceRecognizer::addKeyframe(int submap_id, const Pose2& T_W_K) {
   if (!finitePose(T_W_K))
     throw Error("PlaceRecognizer: keyframe pose of submap " + std::to_string(submap_id) + " is not finite");
   keyframes_.push_back({submap_id, T_W_K});
+}
+
+void PlaceRecognizer::removeKeyframes(int submap_id) {
+  keyframes_.erase(
+      std::remove_if(keyframes_.begin(), keyframes_.end(), [&](const Keyframe& k) { return k.submap_id == submap_id; }),
+      keyframes_.end());
 }
 
 std::optional<PlaceRecognizer::Candidate> PlaceRecognizer::query(int current_submap_id, const Pose2& T_W_B) {

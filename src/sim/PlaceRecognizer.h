@@ -39,6 +39,8 @@ class PlaceRecognizer {
   std::size_t keyframeCount() const { return keyframes_.size(); }
   // A submap may have several keyframes; each is a candidate on its own.
   void addKeyframe(int submap_id, const Pose2& T_W_K);
+  // Forgets the keyframes of a submap (its map retired it); unknown ids are ignored.
+  void removeKeyframes(int submap_id);
   // The nearest eligible keyframe within radius_m (ties: the one added first), or nothing.
   std::optional<Candidate> query(int current_submap_id, const Pose2& T_W_B);
 

@@ -23,6 +23,28 @@ void ComponentGraph::update(const Topology& topology) {
   }
 }
 
+void ComponentGraph::retire(int submap) {
+  if (!hasSubmap(submap)) return;
+  const std::uint32_t begin = first_[submap], count = componentsOf(submap), end = begin + count;
+  const std::size_t v_begin = vertex_offset_[submap];
+  const std::size_t v_end = static_cast<std::size_t>(submap) + 1 < vertex_offset_.size() ? vertex_offset_[submap + 1]
+                                                                                         : vertex_component_.size();
+  if (count == 0 && v_begin == v_end) return;
+  components_.erase(components_.begin() + begin, components_.begin() + end);
+  adjacency_.erase(adjacency_.begin() + begin, adjacency_.begin() + end);
+  for (auto& list : adjacency_) {
+    list.erase(std::remove_if(list.begin(), list.end(), [&](std::uint32_t c) { return c >= begin && c < end; }),
+               list.end());
+    for (std::uint32_t& c : list)
+      if (c >= end) c -= count;  // stays sorted
+  }
+  for (std::size_t s = static_cast<std::size_t>(submap) + 1; s < first_.size(); ++s) first_[s] -= count;
+  vertex_component_.erase(vertex_component_.begin() + static_cast<std::ptrdiff_t>(v_begin),
+                          vertex_component_.begin() + static_cast<std::ptrdiff_t>(v_end));
+  for (std::size_t s = static_cast<std::size_t>(submap) + 1; s < vertex_offset_.size(); ++s)
+    vertex_offset_[s] -= v_end - v_begin;
+}
+
 void ComponentGraph::pruneFrontiers(const Topology& topology, const std::vector<int>& submaps) {
   for (int s : submaps) {
     if (!hasSubmap(s)) continue;

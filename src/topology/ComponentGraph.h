@@ -22,8 +22,8 @@ namespace hitmap::topology {
 //
 // Life cycle: owned by the HiTMap facade; update() after Topology::freeze() every frame takes in the submaps
 // frozen since the last call (every id below the current one) and the links whose two ends are frozen;
-// pruneFrontiers() after each local area build. The current submap, still filling, is not in the graph: the local
-// area covers it.
+// pruneFrontiers() after each local area build; retire() for each submap the Topology retires. The current submap,
+// still filling, is not in the graph: the local area covers it.
 class ComponentGraph {
  public:
   struct Component {
@@ -36,6 +36,9 @@ class ComponentGraph {
   };
 
   void update(const Topology& topology);
+  // Takes out a submap the Topology retired (Topology::retire): its components and every edge to them go; the
+  // components after them are renumbered (component indices are only valid until the next update() or retire()).
+  void retire(int submap);
   // Drops the frontier vertices of these submaps' components that the Topology has cleared since (the local area
   // clears them, so these are the submaps it merged).
   void pruneFrontiers(const Topology& topology, const std::vector<int>& submaps);

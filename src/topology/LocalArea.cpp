@@ -34,14 +34,15 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
   edges_.clear();
   submaps_.clear();
   cleared_ = 0;
-  skipped_ = 0;
+  left_out_.clear();
+  for_good_.clear();
   const std::size_t cap = params_.max_submaps > 0 ? static_cast<std::size_t>(params_.max_submaps) : topology.submapCount();
   merged_.assign(topology.submapCount(), kNotMerged);
 
   // skip_covered's lattice cells, each with the newest submap holding a vertex in it (the live roadmap counts as
-  // the submap after the current one). A cell covers a submap only for a later pass: a submap at least `gap` ids
-  // newer, skip_covered_after_m of travel and more than the window spans (consecutive submaps overlap: the roadmap
-  // freezes a vertex whose bin changed while the robot is still beside it).
+  // the submap after the current one) and the newest frozen one before the current. A cell covers a submap only for a
+  // later pass: a submap at least `gap` ids newer, skip_covered_after_m of travel and more than the window spans
+  // (consecutive submaps overlap: the roadmap freezes a vertex whose bin changed while the robot is still beside it).
   const bool skipping = params_.skip_covered > 0.0 && map != nullptr && topology.submapCount() > 0;
   covered_.clear();
   double cover_interval = 0.0;
@@ -51,8 +52,9 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
            static_cast<std::uint32_t>(std::floor(p.y() / cover_interval));
   };
   auto cover = [&](const Vec2& p, int id) {
-    int& newest = covered_.try_emplace(cellCode(p), id).first->second;
-    newest = std::max(newest, id);
+    Cover& c = covered_.try_emplace(cellCode(p), Cover{id, -1}).first->second;
+    c.newest = std::max(c.newest, id);
+    if (id < topology.currentId()) c.newest_frozen = std::max(c.newest_frozen, id);
   };
   if (skipping) {
     const auto first = topology.submap(0);
@@ -68,11 +70,15 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
   auto anchorInO = [&](int id) { return T_O_G * topology.anchorEstimate(id); };
   // Merges id unless skip_covered leaves it out.
   auto choose = [&](int id) {
+    if (topology.isRetired(id)) {  // nothing left to merge; not counted against the cap
+      merged_[id] = kLeftOut;
+      return;
+    }
     const auto sm = topology.submap(id);
     const PointTransform2 T_O_M(anchorInO(id));
     if (skipping && id != topology.currentId() && !isPinned(id) && sm->vertexCount() > 0) {
-      std::size_t inside = 0;
-      bool frontier_uncovered = false;
+      std::size_t inside = 0, inside_frozen = 0;
+      bool frontier_uncovered = false, frontier_uncovered_frozen = false;
       // Past this many uncovered vertices (or one uncovered frontier) the submap is merged: stop looking.
       const double n = static_cast<double>(sm->vertexCount());
       const double may_miss = n - params_.skip_covered * n;
@@ -80,18 +86,28 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
         const Vec2 p = T_O_M(sm->positionInAnchor(i));
         // Covered: a later pass's vertex in its cell or one beside it (the passes' lattices are offset by the
         // corrections between them).
-        bool near = false;
-        for (int dj = -1; dj <= 1 && !near; ++dj)
-          for (int di = -1; di <= 1 && !near; ++di) {
+        // Covered for good: by a frozen submap's vertex (see submapsCoveredForGood()); it is covered then too.
+        bool near = false, near_frozen = false;
+        for (int dj = -1; dj <= 1 && !near_frozen; ++dj)
+          for (int di = -1; di <= 1 && !near_frozen; ++di) {
             const auto it = covered_.find(cellCode(p + cover_interval * Vec2(di, dj)));
-            near = it != covered_.end() && it->second >= id + gap;
+            if (it == covered_.end()) continue;
+            near = near || it->second.newest >= id + gap;
+            near_frozen = it->second.newest_frozen >= id + gap;
           }
         inside += near;
-        frontier_uncovered = frontier_uncovered || (!near && topology.isFrontier(id, i));
+        inside_frozen += near_frozen;
+        if (!near_frozen && topology.isFrontier(id, i)) {
+          frontier_uncovered_frozen = true;
+          frontier_uncovered = frontier_uncovered || !near;
+        }
       }
-      if (!frontier_uncovered && static_cast<double>(inside) >= params_.skip_covered * sm->vertexCount()) {
+      const double enough = params_.skip_covered * static_cast<double>(sm->vertexCount());
+      if (!frontier_uncovered && static_cast<double>(inside) >= enough) {
+        // (The loop saw every vertex: it stops early only where the submap is merged.)
         merged_[id] = kLeftOut;
-        ++skipped_;
+        left_out_.push_back(id);
+        if (!frontier_uncovered_frozen && static_cast<double>(inside_frozen) >= enough) for_good_.push_back(id);
         return;
       }
     }
@@ -145,7 +161,7 @@ void LocalArea::build(Topology& topology, const roadmap::Roadmap& live, const ma
   std::size_t replace = submaps_.size();
   for (int id : pinned) {
     if (submaps_.size() < cap) break;
-    if (id < 0 || id >= static_cast<int>(merged_.size()) || merged_[id] == kMerged) continue;
+    if (id < 0 || id >= static_cast<int>(merged_.size()) || merged_[id] == kMerged || topology.isRetired(id)) continue;
     if (replace <= 1) break;  // only the current one left
     merged_[submaps_[--replace]] = kNotMerged;
     submaps_[replace] = id;
@@ -425,8 +441,9 @@ std::vector<std::uint8_t> LocalArea::reachableFrom(const std::vector<Start>& sta
 
 std::size_t LocalArea::memoryBytes() const {
   return sizeof(*this) + nodes_.capacity() * sizeof(LocalAreaNode) + edges_.capacity() * sizeof(LocalAreaEdge) +
-         submaps_.capacity() * sizeof(int) + merged_.capacity() + covered_.bucket_count() * sizeof(void*) +
-         covered_.size() * (sizeof(std::pair<std::uint64_t, int>) + sizeof(void*)) +
+         (submaps_.capacity() + left_out_.capacity() + for_good_.capacity()) * sizeof(int) + merged_.capacity() +
+         covered_.bucket_count() * sizeof(void*) +
+         covered_.size() * (sizeof(std::pair<std::uint64_t, Cover>) + sizeof(void*)) +
          base_.capacity() * sizeof(std::uint32_t) +
          (offsets_.capacity() + incident_.capacity()) * sizeof(std::uint32_t);
 }

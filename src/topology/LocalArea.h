@@ -93,7 +93,14 @@ class LocalArea {
   const std::vector<LocalAreaNode>& nodes() const { return nodes_; }
   const std::vector<LocalAreaEdge>& edges() const { return edges_; }
   const std::vector<int>& submaps() const { return submaps_; }  // merged, the current one first
-  std::size_t submapsSkipped() const { return skipped_; }       // left out by Params::skip_covered
+  // Left out by Params::skip_covered in the last build (retired submaps are left out silently).
+  const std::vector<int>& submapsLeftOut() const { return left_out_; }
+  std::size_t submapsSkipped() const { return left_out_.size(); }
+  // Those of them covered by frozen submaps alone, older than the current one (not by the live roadmap or the
+  // current submap): the pass that covers them is behind the robot, and any loop candidate at their place has been
+  // met (HiTMap::Params::retire_covered retires these). Covered by the live roadmap, the robot is still driving
+  // there: its place recognition has yet to close the loop with them.
+  const std::vector<int>& submapsCoveredForGood() const { return for_good_; }
   bool hasSubmap(int id) const;
   std::size_t frontiersCleared() const { return cleared_; }
   // Edges of node n: edges()[incident(n)[m]] for m in [0, degree).
@@ -133,13 +140,17 @@ class LocalArea {
   std::vector<LocalAreaNode> nodes_;
   std::vector<LocalAreaEdge> edges_;
   std::vector<int> submaps_;
-  enum : std::uint8_t { kNotMerged = 0, kMerged = 1, kLeftOut = 2 };  // merged_'s states (kLeftOut: skip_covered)
+  // merged_'s states (kLeftOut: by skip_covered, or retired).
+  enum : std::uint8_t { kNotMerged = 0, kMerged = 1, kLeftOut = 2 };
   std::vector<std::uint8_t> merged_;                                  // per submap id
   std::vector<std::uint32_t> base_;   // per submap id: node index of its vertex 0 (when merged)
   std::vector<std::uint32_t> offsets_, incident_;
   std::size_t cleared_ = 0;
-  std::size_t skipped_ = 0;
-  std::unordered_map<std::uint64_t, int> covered_;  // skip_covered's lattice cells, reused
+  std::vector<int> left_out_, for_good_;  // by skip_covered, this build
+  struct Cover {
+    int newest = -1, newest_frozen = -1;  // the newest submap with a vertex in the cell; the newest before the current
+  };
+  std::unordered_map<std::uint64_t, Cover> covered_;  // skip_covered's lattice cells, reused
 };
 
 }  // namespace hitmap::topology

@@ -36,6 +36,7 @@ bool Topology::advance(const Pose2& T_O_B, std::uint32_t frame, int cells_per_in
   adjacency_.resize(id + 1);
   links_of_.resize(id + 1);
   cleared_.resize(id + 1);
+  retired_.resize(id + 1, false);
   if (!submaps_.empty()) {
     submaps_.back()->finish();
     const int prev = id - 1;
@@ -230,8 +231,35 @@ void Topology::addLoop(const LoopRecord& record, const Pose2& T_from_current, co
       throw Error("Topology: a loop connection joins a frozen vertex and a live one");
     const VertexRef& live = e.a.isLive() ? e.a : e.b;
     const VertexRef& frozen = e.a.isLive() ? e.b : e.a;
+    if (isRetired(frozen.submap))
+      throw Error("Topology: a loop connection into retired submap " + std::to_string(frozen.submap));
     addPending(live.index, frozen);
   }
+}
+
+void Topology::retire(int id) {
+  const Submap& old = *submapRef(id);
+  if (id == currentId()) throw Error("Topology: the current submap " + std::to_string(id) + " cannot be retired");
+  if (retired_[id]) return;
+  frozen_vertex_count_ -= old.vertexCount();
+  auto empty = std::make_shared<Submap>(id, old.anchorOdometry(), old.cellsPerInterval(), old.resolution(),
+                                        old.originBin(), old.firstFrame());
+  empty->finish();
+  submaps_[id] = std::move(empty);  // holders of the old one keep theirs until they let it go
+  std::vector<bool>().swap(cleared_[id]);
+  // Its links stay as empty entries (links() indices are stable), listed under neither end.
+  for (std::uint32_t l : links_of_[id]) {
+    SubmapLink& link = links_[l];
+    auto& other = links_of_[link.a == id ? link.b : link.a];
+    other.erase(std::remove(other.begin(), other.end(), l), other.end());
+    decltype(link.pairs)().swap(link.pairs);
+  }
+  std::vector<std::uint32_t>().swap(links_of_[id]);
+  pending_.erase(
+      std::remove_if(pending_.begin(), pending_.end(), [&](const PendingEdge& e) { return e.frozen.submap == id; }),
+      pending_.end());
+  retired_[id] = true;
+  ++retired_count_;
 }
 
 PoseGraph::Summary Topology::correct() { return graph_.optimize(); }
@@ -271,6 +299,7 @@ std::size_t Topology::memoryBytes() const {
   for (const auto& l : links_of_) bytes += sizeof(l) + l.capacity() * sizeof(std::uint32_t);
   for (const SubmapLink& l : links_) bytes += l.pairs.capacity() * sizeof(l.pairs[0]);
   for (const auto& c : cleared_) bytes += sizeof(c) + c.capacity() / 8;
+  bytes += retired_.capacity() / 8;
   bytes += pending_.capacity() * sizeof(PendingEdge) + frozen_now_.capacity() * sizeof(frozen_now_[0]);
   for (const LoopRecord& l : loops_) bytes += l.reason.capacity();
   return bytes;

@@ -124,12 +124,22 @@ class Topology {
 
   // Records a loop candidate between submap `from` and the current one, measured T_from_current, and adds its
   // constraint to the pose graph (a rejected one with rejected_loop_sigma_scale); an accepted one also
-  // adds a topology edge and the given vertex connections as cross/pending edges.
+  // adds a topology edge and the given vertex connections as cross/pending edges (throws hitmap::Error for a
+  // connection into a retired submap).
   void addLoop(const LoopRecord& record, const Pose2& T_from_current, const std::vector<CrossEdge>& connections);
   const std::vector<LoopRecord>& loops() const { return loops_; }
   // Solves the pose graph (anchors only).
   PoseGraph::Summary correct();
   const PoseGraph& poseGraph() const { return graph_; }
+
+  // Retires a frozen submap whose place a later pass has mapped again (HiTMap::Params::retire_covered): its
+  // vertices, edges, links and frontier flags are dropped (submap(id) is then an empty submap with the same id,
+  // anchor and lattice), its anchor stays in the pose graph with every constraint on it, and its topology edges
+  // stay (the hop structure). Pending edges from its vertices are dropped; none are added later. Throws
+  // hitmap::Error for the current submap or an unknown id; retiring one twice does nothing.
+  void retire(int id);
+  bool isRetired(int id) const { return id >= 0 && static_cast<std::size_t>(id) < retired_.size() && retired_[id]; }
+  std::size_t retiredCount() const { return retired_count_; }
 
   // Frontier bookkeeping on frozen vertices: cleared flags live here, not in the immutable submaps.
   bool isFrontier(int submap, std::uint32_t index) const;
@@ -157,6 +167,8 @@ class Topology {
   std::vector<PendingEdge> pending_;  // sorted by live_uid
   std::vector<LoopRecord> loops_;
   std::vector<std::vector<bool>> cleared_;  // per submap, per vertex: frontier cleared
+  std::vector<bool> retired_;               // per submap
+  std::size_t retired_count_ = 0;
   PoseGraph graph_;
   Pose2 last_pose_;
   bool has_pose_ = false;

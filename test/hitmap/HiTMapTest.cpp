@@ -55,6 +55,9 @@ struct DriveOptions {
   bool place_recognition = false;
   hitmap::sim::PlaceRecognizer::Params recognizer;
   std::uint64_t seed = 1;
+  // Build the local area after each update, as a planner does (it is where covered submaps are retired), and
+  // drop the retired submaps' keyframes from the recognizer, as the episode loop does.
+  bool build_local_area = false;
 };
 
 // Drives the robot along poses (true, in W) and feeds HiTMap each frame; O starts at the true start pose.
@@ -65,6 +68,7 @@ struct Drive {
   std::vector<Pose2> true_anchors;  // T_W_M of each submap, at its creation
   std::vector<Pose2> odom_anchors;  // T_O_M (the odometry estimate then)
   std::size_t loops = 0, accepted = 0;
+  std::size_t retired_candidates = 0;  // candidates proposing a submap already retired
 
   Drive(const std::string& uri, const HiTMap::Params& params) : world(hitmap::world::loadWorld(uri)) {
     caster = std::make_unique<hitmap::world::HeightFieldRayCaster>(world);
@@ -92,6 +96,7 @@ struct Drive {
       std::optional<hitmap::LoopCandidate> candidate;
       if (o.place_recognition && map->currentSubmap() >= 0)
         if (auto c = recognizer.query(map->currentSubmap(), T_W_B)) candidate = hitmap::LoopCandidate{c->submap_id, c->T_K_B};
+      if (candidate && map->topology().isRetired(candidate->submap_id)) ++retired_candidates;
       const auto& f = map->update(frame.cloud, T_O_S, T_O_B, world.groundHeight(T_W_B.x, T_W_B.y), candidate);
       if (f.new_submap) {
         true_anchors.push_back(T_W_B);
@@ -102,8 +107,27 @@ struct Drive {
         ++loops;
         accepted += f.loop->accepted;
       }
+      if (o.build_local_area) {
+        map->localArea();
+        for (int id : map->retiredThisFrame()) recognizer.removeKeyframes(id);
+      }
       if (after_frame) after_frame(i);
     }
+  }
+
+  // Mean distance of the submap anchors from their true positions: as the pose graph has them now, and as the
+  // drifted odometry had them.
+  double meanAnchorError() const {
+    double sum = 0.0;
+    for (std::size_t s = 0; s < true_anchors.size(); ++s)
+      sum += (map->topology().anchorEstimate(static_cast<int>(s)).translation() - true_anchors[s].translation()).norm();
+    return sum / static_cast<double>(true_anchors.size());
+  }
+  double meanOdometryError() const {
+    double sum = 0.0;
+    for (std::size_t s = 0; s < true_anchors.size(); ++s)
+      sum += (odom_anchors[s].translation() - true_anchors[s].translation()).norm();
+    return sum / static_cast<double>(true_anchors.size());
   }
 };
 
@@ -335,17 +359,8 @@ TEST(HiTMap, ALoopBudgetPerSubmapSkipsTheCandidatesAfterItsAcceptedLoopsAndStill
   for (const auto& l : one.map->topology().loops()) accepted_per_submap[l.to] += l.accepted;
   for (const auto& [submap, accepted] : accepted_per_submap) EXPECT_LE(accepted, 1) << "submap " << submap;
   // Fewer constraints, the drift still corrected: the mean anchor error within 1.5x of every loop's.
-  const auto meanError = [](const Drive& d) {
-    double sum = 0.0;
-    for (std::size_t s = 0; s < d.true_anchors.size(); ++s)
-      sum += (d.map->topology().anchorEstimate(static_cast<int>(s)).translation() - d.true_anchors[s].translation())
-                 .norm();
-    return sum / static_cast<double>(d.true_anchors.size());
-  };
-  double before = 0.0;
-  for (std::size_t s = 0; s < one.true_anchors.size(); ++s)
-    before += (one.odom_anchors[s].translation() - one.true_anchors[s].translation()).norm();
-  before /= static_cast<double>(one.true_anchors.size());
+  const double before = one.meanOdometryError();
+  const auto meanError = [](const Drive& d) { return d.meanAnchorError(); };
   std::cout << "loop budget 1: " << one.loops << " of " << all.loops << " candidates handled (" << one.accepted
             << " vs " << all.accepted << " accepted); mean anchor error " << before << " m before, " << meanError(one)
             << " m after (every loop: " << meanError(all) << " m)\n";
@@ -354,6 +369,56 @@ TEST(HiTMap, ALoopBudgetPerSubmapSkipsTheCandidatesAfterItsAcceptedLoopsAndStill
 
   params.loops_per_submap = -1;
   EXPECT_THROW(HiTMap{params}, hitmap::Error);
+}
+
+TEST(HiTMap, RetiringCoveredSubmapsKeepsAboutALapOfRoadmapAndStillCorrectsTheDrift) {
+  const std::uint64_t seed = 7;
+  SCOPED_TRACE("seed " + std::to_string(seed));
+  // Three times round the south-west block of the campus (78 m a lap, a submap every 10 m), drifted, with place
+  // recognition; a later pass covers a submap 60 m of travel on (gap: 6 ids).
+  const std::vector<Vec2> lap = {{2.0, 2.3}, {20.6, 2.3}, {20.6, 22.6}, {2.0, 22.6}, {2.0, 2.3}};
+  std::vector<Vec2> waypoints = lap;
+  for (int k = 0; k < 2; ++k) waypoints.insert(waypoints.end(), lap.begin() + 1, lap.end());
+  DriveOptions o = driftedLidarWithPlaceRecognition(seed);
+  o.build_local_area = true;
+  auto params = realParams();
+  params.local_area.skip_covered_after_m = 60.0;
+  const int gap = 6;
+  params.retire_covered = false;
+  Drive keep("scene:campus", params);
+  const auto poses = routePoses(keep.world, waypoints, 0.25);
+  keep.run(poses, o);
+  params.retire_covered = true;
+  Drive retire("scene:campus", params);
+  std::size_t reported = 0;
+  retire.run(poses, o, [&](std::size_t) {
+    for (int id : retire.map->retiredThisFrame()) {
+      EXPECT_LE(id, retire.map->currentSubmap() - gap) << "retired too soon";
+      EXPECT_TRUE(retire.map->topology().isRetired(id));
+      ++reported;
+    }
+  });
+  const auto& kt = keep.map->topology();
+  const auto& rt = retire.map->topology();
+  EXPECT_EQ(kt.retiredCount(), 0u);
+  ASSERT_GT(rt.retiredCount(), 3u);
+  EXPECT_EQ(reported, rt.retiredCount());
+  EXPECT_EQ(retire.retired_candidates, 0u) << "the recognizer forgets retired submaps";
+  std::size_t vertices = 0;
+  for (int id = 0; id < static_cast<int>(rt.submapCount()); ++id) vertices += rt.submap(id)->vertexCount();
+  EXPECT_EQ(vertices, rt.frozenVertexCount());
+  EXPECT_LT(rt.frozenVertexCount(), kt.frozenVertexCount());
+  EXPECT_LT(retire.map->memory().topology, keep.map->memory().topology);
+  // The anchors (retired ones included) are still corrected: the mean error within 1.5x of keeping every submap's.
+  const double drift = retire.meanOdometryError();
+  const auto meanError = [](const Drive& d) { return d.meanAnchorError(); };
+  std::cout << "three laps: " << rt.submapCount() << " submaps, " << rt.retiredCount() << " retired; frozen vertices "
+            << kt.frozenVertexCount() << " -> " << rt.frozenVertexCount() << ", stored bytes "
+            << keep.map->memory().topology << " -> " << retire.map->memory().topology << "; loops " << keep.accepted
+            << " / " << retire.accepted << " accepted; anchor error " << drift << " m drifted, " << meanError(keep)
+            << " m keeping all, " << meanError(retire) << " m retiring\n";
+  EXPECT_LT(meanError(retire), 1.5 * meanError(keep) + 0.05);
+  EXPECT_LT(meanError(retire) * 3.0, drift);
 }
 
 TEST(HiTMap, ACorrectionMovesEachSubmapRigidlyWithItsAnchorAndLeavesTheLiveRoadmapAlone) {

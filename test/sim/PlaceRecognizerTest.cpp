@@ -38,6 +38,20 @@ TEST(PlaceRecognizer, NearestEligibleKeyframeWithExactRelativePose) {
   EXPECT_NEAR(back.y, robot.y, 1e-12);
 }
 
+TEST(PlaceRecognizer, ForgetsTheKeyframesOfARemovedSubmap) {
+  PlaceRecognizer pr = lineOfKeyframes({});
+  pr.addKeyframe(3, Pose2(10.0, 2.0, 0.0));  // submap 3's second keyframe
+  ASSERT_EQ(pr.keyframeCount(), 11u);
+  pr.removeKeyframes(3);   // both go
+  pr.removeKeyframes(42);  // unknown: ignored
+  EXPECT_EQ(pr.keyframeCount(), 9u);
+  // At (10, 1) submap 3's keyframes were nearest; now submap 4's at (12, 0) is.
+  const auto c = pr.query(12, Pose2(10.0, 1.0, 2.0));
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(c->submap_id, 4);
+  EXPECT_NEAR(c->distance_m, std::sqrt(5.0), 1e-12);
+}
+
 TEST(PlaceRecognizer, RecentSubmapsAreNeverCandidates) {
   PlaceRecognizer pr = lineOfKeyframes({});  // exclude_recent = 2
   // Standing on submap 9's keyframe while building submap 10: ids 10 and 9 are the last two, so the

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "hitmap/common/Error.h"
+#include "hitmap/topology/ComponentGraph.h"
 #include "hitmap/topology/LocalArea.h"
 #include "hitmap/topology/LoopValidator.h"
 #include "hitmap/topology/Submap.h"
@@ -25,6 +26,7 @@ using hitmap::roadmap::Roadmap;
 using hitmap::roadmap::RoadmapEdge;
 using hitmap::roadmap::RoadmapUpdate;
 using hitmap::roadmap::RoadmapVertex;
+using hitmap::topology::ComponentGraph;
 using hitmap::topology::LocalArea;
 using hitmap::topology::LoopValidator;
 using hitmap::topology::Submap;
@@ -195,6 +197,17 @@ void driveEastStrip(Scene& s) {
     s.map = hitmap::test::makeMap(50, kRes, origin, open);
     s.topology.advance(Pose2((origin.x() + 25) * kRes, 0.0, 0.0), 2 + step, kK, kRes);
     s.topology.freeze(s.roadmap.update(s.map, nullptr, 2 + step, s.topology.currentId()));
+  }
+}
+
+// Then back west over the same strip (after driveEastStrip): the way back freezes the same lattice bins again.
+void driveBackWestStrip(Scene& s) {
+  const auto open = [](int, int) { return CellClass::Traversable; };
+  for (int step = 39; step >= 0; --step) {
+    const Vec2i origin(-25 + 3 * step, -25);
+    s.map = hitmap::test::makeMap(50, kRes, origin, open);
+    s.topology.advance(Pose2((origin.x() + 25) * kRes, 0.0, 0.0), 200 - step, kK, kRes);
+    s.topology.freeze(s.roadmap.update(s.map, nullptr, 200 - step, s.topology.currentId()));
   }
 }
 
@@ -386,13 +399,7 @@ TEST(LocalArea, SkipCoveredLeavesOutTheFirstPassWhereALaterOneCoversItAndKeepsTh
   Scene s{{}, Roadmap{Roadmap::Params{0.3}}, Topology{every_1_5_m}};
   driveEastStrip(s);
   const int turn = s.topology.currentId();  // the way back begins in this submap
-  const auto open = [](int, int) { return CellClass::Traversable; };
-  for (int step = 39; step >= 0; --step) {
-    const Vec2i origin(-25 + 3 * step, -25);
-    s.map = hitmap::test::makeMap(50, kRes, origin, open);
-    s.topology.advance(Pose2((origin.x() + 25) * kRes, 0.0, 0.0), 200 - step, kK, kRes);
-    s.topology.freeze(s.roadmap.update(s.map, nullptr, 200 - step, s.topology.currentId()));
-  }
+  driveBackWestStrip(s);
   const int current = s.topology.currentId();
   ASSERT_GT(current, turn + 2);
   LocalArea::Params all{1000, false, true, false, 0};  // every hop, no window submaps, no cap
@@ -466,6 +473,120 @@ TEST(LocalArea, SkipCoveredLeavesOutTheFirstPassWhereALaterOneCoversItAndKeepsTh
     all.skip_covered_after_m = bad;
     EXPECT_THROW(LocalArea{all}, hitmap::Error) << bad;
   }
+}
+
+TEST(Topology, RetiringTheCoveredFirstPassDropsItsRoadmapKeepsItsAnchorsAndLeavesTheGraphAsIfBuiltWithoutIt) {
+  Topology::Params every_1_5_m;
+  every_1_5_m.submap_interval_m = 1.5;
+  Scene s{{}, Roadmap{Roadmap::Params{0.3}}, Topology{every_1_5_m}};
+  driveEastStrip(s);
+  driveBackWestStrip(s);
+  Topology& t = s.topology;
+  ComponentGraph graph;
+  graph.update(t);
+  LocalArea::Params all{1000, false, true, false, 0};  // every hop, no window submaps, no cap
+  all.skip_covered_after_m = 0.0;
+  LocalArea area(all);
+  area.build(t, s.roadmap, &s.map);
+  // What HiTMap retires: those left out as covered by frozen submaps alone (the way back is frozen but for the
+  // last submaps, where the robot is).
+  const std::vector<int> left_out = area.submapsCoveredForGood();
+  ASSERT_GT(left_out.size(), 1u);
+  for (int id : left_out)
+    EXPECT_NE(std::find(area.submapsLeftOut().begin(), area.submapsLeftOut().end(), id), area.submapsLeftOut().end());
+  const std::vector<int> merged = area.submaps();
+  const std::size_t nodes = area.nodes().size(), skipped = area.submapsSkipped();
+  const auto farEnd = [](const LocalArea& a) {
+    double length = -1.0;
+    a.shortestPath(static_cast<std::uint32_t>(a.nearestNode(Vec2(0.05, 0.05))),
+                   static_cast<std::uint32_t>(a.nearestNode(Vec2(14.0, 0.05))), &length);
+    return length;
+  };
+  const double far = farEnd(area);
+  ASSERT_GT(far, 10.0);
+  std::vector<Pose2> anchors;
+  std::vector<std::vector<int>> neighbours;
+  for (int id = 0; id < static_cast<int>(t.submapCount()); ++id) {
+    anchors.push_back(t.anchorInOdometry(id));
+    neighbours.push_back(t.neighbours(id));
+  }
+  std::size_t dropped = 0;
+  for (int id : left_out) dropped += t.submap(id)->vertexCount();
+  const std::size_t frozen = t.frozenVertexCount(), bytes = t.memoryBytes(), graph_bytes = graph.memoryBytes();
+  const std::size_t components = graph.componentCount();
+
+  for (int id : left_out) {
+    t.retire(id);
+    graph.retire(id);
+  }
+  EXPECT_EQ(t.retiredCount(), left_out.size());
+  EXPECT_EQ(t.frozenVertexCount(), frozen - dropped);
+  EXPECT_LT(t.memoryBytes(), bytes);
+  EXPECT_LT(graph.componentCount(), components);
+  EXPECT_LE(graph.memoryBytes(), graph_bytes);  // the vectors keep their capacity
+  for (int id = 0; id < static_cast<int>(t.submapCount()); ++id) {
+    const bool retired = std::find(left_out.begin(), left_out.end(), id) != left_out.end();
+    EXPECT_EQ(t.isRetired(id), retired) << "submap " << id;
+    // Anchors and topology edges stay; a retired submap has no roadmap, no link, no pending edge, no component.
+    const Pose2 a = t.anchorInOdometry(id);
+    EXPECT_TRUE(a.x == anchors[id].x && a.y == anchors[id].y && a.yaw == anchors[id].yaw) << "submap " << id;
+    EXPECT_EQ(t.neighbours(id), neighbours[id]) << "submap " << id;
+    if (!retired) continue;
+    EXPECT_EQ(t.submap(id)->vertexCount(), 0u);
+    EXPECT_EQ(t.submap(id)->anchorOdometry().x, anchors[id].x);  // no correction yet: T_O_M as at creation
+    EXPECT_TRUE(t.linksOf(id).empty());
+    EXPECT_EQ(graph.componentsOf(id), 0u);
+    EXPECT_EQ(graph.componentOf(id, 0), -1);
+  }
+  for (const auto& link : t.links()) {
+    if (t.isRetired(link.a) || t.isRetired(link.b)) {
+      EXPECT_TRUE(link.pairs.empty()) << link.a << "-" << link.b;
+    }
+  }
+  for (int id = 0; id < static_cast<int>(t.submapCount()); ++id)
+    for (std::uint32_t l : t.linksOf(id)) EXPECT_FALSE(t.isRetired(t.links()[l].a) || t.isRetired(t.links()[l].b));
+  for (const auto& p : t.pendingEdges()) EXPECT_FALSE(t.isRetired(p.frozen.submap));
+
+  // The component graph retired in place equals one built afresh from the retired topology.
+  ComponentGraph fresh;
+  fresh.update(t);
+  graph.update(t);  // nothing new
+  ASSERT_EQ(graph.componentCount(), fresh.componentCount());
+  for (std::uint32_t c = 0; c < fresh.componentCount(); ++c) {
+    const auto &x = graph.component(c), &y = fresh.component(c);
+    EXPECT_EQ(x.submap, y.submap) << "component " << c;
+    EXPECT_EQ(x.vertex_count, y.vertex_count) << "component " << c;
+    EXPECT_EQ(x.centroid_M, y.centroid_M) << "component " << c;
+    EXPECT_EQ(x.frontiers, y.frontiers) << "component " << c;
+    EXPECT_EQ(graph.neighbours(c), fresh.neighbours(c)) << "component " << c;
+  }
+  for (int id = 0; id < static_cast<int>(t.submapCount()); ++id)
+    for (std::uint32_t i = 0; i < t.submap(id)->vertexCount(); ++i)
+      ASSERT_EQ(graph.componentOf(id, i), fresh.componentOf(id, i)) << "vertex " << i << " of submap " << id;
+
+  // The local area is what it was: the retired ones left out silently, and not counted against a cap.
+  area.build(t, s.roadmap, &s.map);
+  EXPECT_EQ(area.submapsSkipped(), skipped - left_out.size());
+  EXPECT_EQ(area.submaps(), merged);
+  EXPECT_EQ(area.nodes().size(), nodes);
+  EXPECT_EQ(farEnd(area), far);
+  all.max_submaps = static_cast<int>(merged.size());
+  LocalArea capped(all);
+  capped.build(t, s.roadmap, &s.map);
+  EXPECT_EQ(capped.submaps(), merged);
+
+  const std::size_t count = t.retiredCount();
+  t.retire(left_out.front());  // again: nothing
+  EXPECT_EQ(t.retiredCount(), count);
+  EXPECT_THROW(t.retire(t.currentId()), hitmap::Error);
+  EXPECT_THROW(t.retire(static_cast<int>(t.submapCount())), hitmap::Error);
+  hitmap::topology::LoopRecord r;
+  r.from = left_out.front();
+  r.to = t.currentId();
+  r.accepted = true;
+  const std::uint32_t some_live = s.roadmap.vertices().front().uid;
+  EXPECT_THROW(t.addLoop(r, Pose2(), {{VertexRef{left_out.front(), 0}, VertexRef{VertexRef::kLive, some_live}}}),
+               hitmap::Error);
 }
 
 TEST(LoopValidator, AcceptsARevisitAndRejectsACandidateBehindAWallNamingWhy) {
