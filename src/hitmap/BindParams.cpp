@@ -31,7 +31,8 @@ void bindParams(io::ParamTable& table, const std::string& prefix, HiTMap::Params
   HITMAP_PARAM(table, prefix, p, loops_per_submap,
                "accepted loops per current submap; further candidates there are skipped (0: no limit)");
   HITMAP_PARAM(table, prefix, p, retire_covered,
-               "a submap the local area leaves out as covered (local_area.skip_covered) drops its roadmap for good");
+               "a submap the local area leaves out as covered (local_area.skip_covered) by frozen submaps of a later "
+               "pass drops its roadmap for good");
 }
 
 }  // namespace hitmap

@@ -80,11 +80,12 @@ class HiTMap {
     // candidates do not count, so a false candidate never uses up a place's budget. 2: the 22-run sweep is as with
     // no limit (one campus run 6 frames longer); the soak's corrections 2067 -> 907.
     int loops_per_submap = 2;
-    // A submap the local area leaves out as covered by a later pass (local_area.skip_covered) is retired for good
-    // (Topology::retire): its roadmap leaves the stored layer and the component graph, its anchor and loop
-    // constraints stay in the pose graph. A patrol then keeps about one lap of roadmap, not one per lap. Loop
-    // candidates in a retired submap are skipped (counted by skippedLoops()); a place recognizer should forget
-    // its keyframes (retiredThisFrame()).
+    // A submap the local area leaves out as covered by a later pass (local_area.skip_covered, so 0 there retires
+    // nothing) whose covering submaps are all frozen and older than the current one
+    // (LocalArea::submapsCoveredForGood) is retired for good (Topology::retire): its roadmap leaves the stored layer
+    // and the component graph, its anchor and loop constraints stay in the pose graph. A patrol then keeps about
+    // one lap of roadmap, not one per lap. Loop candidates in a retired submap are skipped (counted by
+    // skippedLoops()); a place recognizer should forget its keyframes (retiredThisFrame()).
     bool retire_covered = true;
   };
 
