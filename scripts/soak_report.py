@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """The soak run's report (scripts/soak.sh): termination and collisions, waypoints (laps), loops, and per tenth of the
 run the active and stored bytes, the frame time and the explored area (1 m cells within the 5 m sensor range of
-the true path). Exit 1 when the run crashed (no summary), collided, or its active memory in the last tenth exceeds
-1.5x that of the second tenth.
+the true path). Exit 1 when the run crashed (no summary), collided, its active memory in the last tenth exceeds
+1.5x that of the second tenth, or its stored memory grew faster than the explored area over the second half of the
+run (more than 1.1x the area's growth from the fifth tenth to the last: retiring covered submaps starts a lap and
+120 m of travel after the first pass, so the first half holds the growth to the patrol's size).
 
   /usr/bin/python3 scripts/soak_report.py DIR
 """
@@ -34,6 +36,7 @@ def main(argv):
     print("| tenth | frames to | explored m2 | active bytes | stored bytes | stored bytes per explored m2 | frame ms p50 |")
     print("|---|---|---|---|---|---|---|")
     tenths = []
+    stored_tenths = []  # (stored bytes, explored m2)
     for t in range(10):
         part = rows[t * n // 10:(t + 1) * n // 10]
         for row in part:
@@ -52,6 +55,7 @@ def main(argv):
         stored = int(last["topology_bytes"]) + int(last["seen_bytes"])  # HiTMapMemory: what grows with the area
         ms = sorted(float(p["total_ms"]) for p in part)
         tenths.append(active)
+        stored_tenths.append((stored, len(seen)))
         print(f"| {t + 1} | {last['frame']} | {len(seen)} | {active} | {stored} | {stored / len(seen):.0f} | "
               f"{ms[len(ms) // 2]:.2f} |")
     bad = summary["termination"] in ("collision", "error") or summary["collisions"] > 0
@@ -61,6 +65,14 @@ def main(argv):
     if len(tenths) >= 10 and tenths[9] > 1.5 * tenths[1]:
         print(f"active memory grew: {tenths[1]} -> {tenths[9]} bytes (second to last tenth)")
         bad = True
+    if len(stored_tenths) >= 10:
+        (s5, a5), (s10, a10) = stored_tenths[4], stored_tenths[9]
+        (s3, a3) = stored_tenths[2]
+        print(f"stored bytes, third to last tenth: {s3} -> {s10} ({s10 / s3:.2f}x; explored area {a10 / a3:.2f}x); "
+              f"fifth to last: {s5} -> {s10} ({s10 / s5:.2f}x; explored area {a10 / a5:.2f}x)")
+        if s10 / s5 > 1.1 * (a10 / a5):
+            print("stored memory grew faster than the explored area over the second half")
+            bad = True
     return 1 if bad else 0
 
 

@@ -132,8 +132,8 @@ nlohmann::json runSummary(const RunInfo& info, const std::vector<FrameRecord>& f
     peak = std::max(peak, f.totalBytes());
     active_peak = std::max(active_peak, f.bytes.active());
   }
-  int accepted = 0, rejected = 0, false_loops = 0, false_accepted = 0, true_rejected = 0;
-  for (const auto& loop : map.topology().loops()) (loop.accepted ? accepted : rejected) += 1;
+  const std::size_t accepted = map.topology().loopsAccepted(), rejected = map.topology().loopsRejected();
+  int false_loops = 0, false_accepted = 0, true_rejected = 0;
   for (const auto& f : frames) {
     if (f.loop_truth < 0) continue;
     const bool was_accepted = f.events.find("loop_accepted") != std::string::npos;
@@ -164,7 +164,7 @@ nlohmann::json runSummary(const RunInfo& info, const std::vector<FrameRecord>& f
       {"optimal_length_m", number(info.optimal_length_m)},
       {"final_distance_m", number(info.final_distance_m)},
       {"collisions", info.termination == "collision" ? 1 : 0},
-      {"loops_detected", map.topology().loops().size()},
+      {"loops_detected", accepted + rejected},
       {"loops_accepted", accepted},
       {"loops_rejected", rejected},
       {"loops_false", false_loops},  // checked candidates the ground truth calls false (labelLoops)

@@ -3,27 +3,50 @@
 #include <algorithm>
 #include <limits>
 #include <numeric>
+#include <string>
 #include <utility>
 
+#include "hitmap/common/Error.h"
+
 namespace hitmap::topology {
+
+namespace {
+// Room for `extra` more elements, growing by a quarter rather than doubling: the graph's size stays about flat once
+// retired submaps leave as fast as new ones come (a patrol), and a doubled vector would hold up to half of it empty.
+template <typename T>
+void reserveGently(std::vector<T>& v, std::size_t extra) {
+  if (v.size() + extra > v.capacity()) v.reserve(std::max(v.size() + extra, v.capacity() + v.capacity() / 4));
+}
+}  // namespace
 
 void ComponentGraph::update(const Topology& topology) {
   const int frozen = topology.currentId();  // submaps 0 .. current - 1 are frozen
   for (int id = static_cast<int>(first_.size()); id < frozen; ++id) addSubmap(topology, id);
-  // Links whose two ends are frozen; pairs are only ever appended, so each is taken in once.
+  // Links whose two ends are frozen; pairs are only ever appended, so each is taken in once. New links come at the
+  // end of the topology's list, and retire() drops what the topology dropped: the two lists stay in step.
   const auto& links = topology.links();
-  link_pairs_done_.resize(links.size(), 0);
+  if (links.size() < link_progress_.size())
+    throw Error("ComponentGraph: the topology has fewer links than taken in (a retired submap not retired here)");
+  for (std::size_t l = link_progress_.size(); l < links.size(); ++l)
+    link_progress_.push_back({links[l].a, links[l].b, 0});
   for (std::size_t l = 0; l < links.size(); ++l) {
     const SubmapLink& link = links[l];
+    LinkProgress& progress = link_progress_[l];
+    if (progress.a != link.a || progress.b != link.b)
+      throw Error("ComponentGraph: link " + std::to_string(l) +
+                  " is not the one taken in (a retired submap not retired here)");
     if (link.b >= frozen) continue;
-    for (std::size_t p = link_pairs_done_[l]; p < link.pairs.size(); ++p)
+    for (std::size_t p = progress.pairs_done; p < link.pairs.size(); ++p)
       addEdge(static_cast<std::uint32_t>(componentOf(link.a, link.pairs[p].first)),
               static_cast<std::uint32_t>(componentOf(link.b, link.pairs[p].second)));
-    link_pairs_done_[l] = link.pairs.size();
+    progress.pairs_done = link.pairs.size();
   }
 }
 
 void ComponentGraph::retire(int submap) {
+  link_progress_.erase(std::remove_if(link_progress_.begin(), link_progress_.end(),
+                                      [&](const LinkProgress& l) { return l.a == submap || l.b == submap; }),
+                       link_progress_.end());
   if (!hasSubmap(submap)) return;
   const std::uint32_t begin = first_[submap], count = componentsOf(submap), end = begin + count;
   const std::size_t v_begin = vertex_offset_[submap];
@@ -69,6 +92,7 @@ void ComponentGraph::addSubmap(const Topology& topology, int id) {
   };
   for (const auto& [a, b] : s->edges()) root[find(a)] = find(b);
 
+  reserveGently(vertex_component_, n);
   const auto first = static_cast<std::uint32_t>(components_.size());
   first_.push_back(first);
   vertex_offset_.push_back(vertex_component_.size());
@@ -81,6 +105,8 @@ void ComponentGraph::addSubmap(const Topology& topology, int id) {
     component[v] = first + local[r];
     vertex_component_.push_back(static_cast<std::uint16_t>(local[r]));  // n <= Submap::kMaxVertices
   }
+  reserveGently(components_, count);
+  reserveGently(adjacency_, count);
   components_.resize(first + count);
   adjacency_.resize(first + count);
   std::vector<Vec2> positions(n);
@@ -153,10 +179,10 @@ void ComponentGraph::search(const std::vector<Start>& starts, const std::vector<
 }
 
 std::size_t ComponentGraph::memoryBytes() const {
-  std::size_t bytes = sizeof(*this) + components_.capacity() * sizeof(Component) +
-                      adjacency_.capacity() * sizeof(adjacency_[0]) + first_.capacity() * sizeof(std::uint32_t) +
-                      vertex_component_.capacity() * sizeof(std::uint16_t) +
-                      vertex_offset_.capacity() * sizeof(std::size_t) + link_pairs_done_.capacity() * sizeof(std::size_t);
+  std::size_t bytes =
+      sizeof(*this) + components_.capacity() * sizeof(Component) + adjacency_.capacity() * sizeof(adjacency_[0]) +
+      first_.capacity() * sizeof(std::uint32_t) + vertex_component_.capacity() * sizeof(std::uint16_t) +
+      vertex_offset_.capacity() * sizeof(std::size_t) + link_progress_.capacity() * sizeof(LinkProgress);
   for (const Component& c : components_) bytes += c.frontiers.capacity() * sizeof(std::uint32_t);
   for (const auto& a : adjacency_) bytes += a.capacity() * sizeof(std::uint32_t);
   return bytes;

@@ -38,6 +38,8 @@ class ComponentGraph {
   void update(const Topology& topology);
   // Takes out a submap the Topology retired (Topology::retire): its components and every edge to them go; the
   // components after them are renumbered (component indices are only valid until the next update() or retire()).
+  // Must follow every Topology::retire before the next update() (which throws hitmap::Error otherwise: the links
+  // it has taken in are no longer the topology's).
   void retire(int submap);
   // Drops the frontier vertices of these submaps' components that the Topology has cleared since (the local area
   // clears them, so these are the submaps it merged).
@@ -77,7 +79,11 @@ class ComponentGraph {
   std::vector<std::uint32_t> first_;                   // per frozen submap: its first component
   std::vector<std::uint16_t> vertex_component_;        // per frozen vertex, submap after submap: index in its submap
   std::vector<std::size_t> vertex_offset_;             // per frozen submap: its first entry in vertex_component_
-  std::vector<std::size_t> link_pairs_done_;           // per topology link: pairs taken in
+  struct LinkProgress {
+    int a = 0, b = 0;            // the link's submaps (to check the list is the topology's)
+    std::size_t pairs_done = 0;  // its pairs taken in
+  };
+  std::vector<LinkProgress> link_progress_;  // per topology link, in the topology's order
 };
 
 }  // namespace hitmap::topology

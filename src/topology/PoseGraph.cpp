@@ -2,6 +2,7 @@
 
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -125,6 +126,7 @@ PoseGraph::PoseGraph(const Params& params) : params_(params) {
 int PoseGraph::addAnchor(const Pose2& T_O_M_initial) {
   requireFinite(T_O_M_initial, "PoseGraph::addAnchor: T_O_M_initial");
   anchors_.emplace_back(T_O_M_initial.x, T_O_M_initial.y, normalizedYaw(T_O_M_initial.yaw));
+  removed_.push_back(false);
   return static_cast<int>(anchors_.size()) - 1;
 }
 
@@ -150,6 +152,9 @@ void PoseGraph::addEdge(EdgeKind kind, int from, int to, const Pose2& T_from_to,
                         const char* function) {
   checkId(from, "from", function);
   checkId(to, "to", function);
+  for (const int end : {from, to})
+    if (removed_[static_cast<std::size_t>(end)])
+      throw Error(std::string("PoseGraph::") + function + ": anchor " + std::to_string(end) + " was removed");
   if (from == to)
     throw Error(std::string("PoseGraph::") + function + ": from and to are the same anchor (" + std::to_string(from) +
                 ")");
@@ -168,6 +173,30 @@ void PoseGraph::checkId(int id, const char* what, const char* function) const {
   if (id < 0 || static_cast<std::size_t>(id) >= anchors_.size())
     throw Error(std::string("PoseGraph::") + function + ": " + what + " anchor id " + std::to_string(id) +
                 " does not exist (" + std::to_string(anchors_.size()) + " anchors)");
+}
+
+bool PoseGraph::isRemoved(int id) const {
+  checkId(id, "the", "isRemoved");
+  return removed_[static_cast<std::size_t>(id)];
+}
+
+void PoseGraph::removeAnchor(int id) {
+  checkId(id, "the", "removeAnchor");
+  if (removed_[static_cast<std::size_t>(id)]) return;
+  removed_[static_cast<std::size_t>(id)] = true;
+  // An edge goes once both its anchors are removed; one to an anchor left conditions that one on this one's
+  // estimate. Kept edges keep their order, and annealing's mark (the edges it has judged) stays a prefix.
+  std::size_t kept = 0, annealed = 0;
+  loop_count_ = 0;
+  for (std::size_t e = 0; e < edges_.size(); ++e) {
+    const Edge& edge = edges_[e];
+    if (removed_[static_cast<std::size_t>(edge.from)] && removed_[static_cast<std::size_t>(edge.to)]) continue;
+    annealed += e < annealed_edges_;
+    loop_count_ += edge.kind == EdgeKind::kLoop;
+    edges_[kept++] = edge;
+  }
+  edges_.resize(kept);
+  annealed_edges_ = annealed;
 }
 
 const Pose2& PoseGraph::anchor(int id) const {
@@ -219,7 +248,10 @@ PoseGraph::Summary PoseGraph::optimize() {
   }
   for (std::size_t i = 0; i < anchors_.size(); ++i)
     if (problem.HasParameterBlock(&state[3 * i])) problem.SetManifold(&state[3 * i], &manifold);
-  if (problem.HasParameterBlock(&state[0])) problem.SetParameterBlockConstant(&state[0]);
+  // Anchor 0 holds the frame; a removed anchor still in an edge holds the anchors it is joined to.
+  for (std::size_t i = 0; i < anchors_.size(); ++i)
+    if ((i == 0 || removed_[i]) && problem.HasParameterBlock(&state[3 * i]))
+      problem.SetParameterBlockConstant(&state[3 * i]);
 
   problem.Evaluate(ceres::Problem::EvaluateOptions(), &out.initial_cost, nullptr, nullptr, nullptr);
 
@@ -285,15 +317,16 @@ PoseGraph::Summary PoseGraph::optimize() {
       return out;
     }
   annealed_edges_ = edges_.size();
-  // Anchor 0 is held fixed and not written back at all.
+  // Anchor 0 and the removed ones are held fixed and not written back at all.
   for (std::size_t i = 1; i < anchors_.size(); ++i)
-    anchors_[i] = Pose2(state[3 * i], state[3 * i + 1], normalizedYaw(state[3 * i + 2]));
+    if (!removed_[i]) anchors_[i] = Pose2(state[3 * i], state[3 * i + 1], normalizedYaw(state[3 * i + 2]));
   out.solve_time_ms = timer.elapsedMs();
   return out;
 }
 
 std::size_t PoseGraph::memoryBytes() const {
-  return sizeof(*this) + anchors_.capacity() * sizeof(Pose2) + edges_.capacity() * sizeof(Edge);
+  return sizeof(*this) + anchors_.capacity() * sizeof(Pose2) + removed_.capacity() / 8 +
+         edges_.capacity() * sizeof(Edge);
 }
 
 PoseGraph::RobustLoss PoseGraph::parseRobustLoss(const std::string& name) {

@@ -31,8 +31,9 @@ namespace hitmap::topology {
 //
 // Life cycle: created empty with Params; addAnchor*() when a submap is started (anchor 0, the first, is
 // held fixed and defines the frame), addOdometry() / addLoop() as constraints arrive, optimize() when
-// the caller wants a correction (warm-started from the current estimates; the edges stay). Anchors
-// added after a correction should come from addAnchorAfter(), so that they start in the corrected frame.
+// the caller wants a correction (warm-started from the current estimates; the edges stay), removeAnchor() for
+// a submap retired. Anchors added after a correction should come from addAnchorAfter(), so that they start in
+// the corrected frame.
 class PoseGraph {
  public:
   enum class RobustLoss { kNone, kHuber, kCauchy };
@@ -100,6 +101,17 @@ class PoseGraph {
   const std::vector<Pose2>& anchors() const { return anchors_; }
   // Overrides an estimate (anchor 0 too: it is held fixed at whatever it holds when optimize() runs).
   void setAnchor(int id, const Pose2& T_O_M);
+
+  // Takes an anchor out of the graph for good (Topology::retire: its submap's place is mapped again by a later
+  // pass): from now on it is held fixed at its estimate, an edge between it and another removed anchor goes, and
+  // an edge to an anchor left stays, conditioning that one on this one's estimate. So the edges stay bounded by the
+  // anchors left (each keeps its own, its odometry neighbours' and the loops met since), and solving again right
+  // after a correction leaves every anchor where it is: with the removed ones fixed where the graph put them, the
+  // others were already at their best. What goes is the removed anchors' freedom to move again, so that later
+  // loops correct the anchors left against the earlier passes as they were solved. No new edge may name a removed
+  // anchor. Removing one twice does nothing.
+  void removeAnchor(int id);
+  bool isRemoved(int id) const;
   const std::vector<Edge>& edges() const { return edges_; }
   std::size_t loopCount() const { return loop_count_; }
 
@@ -115,6 +127,7 @@ class PoseGraph {
 
   Params params_;
   std::vector<Pose2> anchors_;
+  std::vector<bool> removed_;  // per anchor
   std::vector<Edge> edges_;
   std::size_t loop_count_ = 0;
   std::size_t annealed_edges_ = 0;  // edges_ that the last optimize() saw

@@ -222,19 +222,21 @@ void Topology::addLoop(const LoopRecord& record, const Pose2& T_from_current, co
   if (record.to != currentId())
     throw Error("Topology: a loop must end in the current submap " + std::to_string(currentId()) + ", got " +
                 std::to_string(record.to));
-  loops_.push_back(record);
+  if (isRetired(record.from)) throw Error("Topology: a loop from retired submap " + std::to_string(record.from));
+  if (record.accepted)  // checked before anything changes
+    for (const CrossEdge& e : connections) {
+      if (e.a.isLive() == e.b.isLive())
+        throw Error("Topology: a loop connection must join a frozen vertex and a live one");
+      const VertexRef& frozen = e.a.isLive() ? e.b : e.a;
+      if (isRetired(frozen.submap))
+        throw Error("Topology: a loop connection into retired submap " + std::to_string(frozen.submap));
+    }
   graph_.addLoop(record.from, record.to, T_from_current, record.accepted ? 1.0 : params_.rejected_loop_sigma_scale);
+  loops_.push_back(record);
+  ++(record.accepted ? loops_accepted_ : loops_rejected_);
   if (!record.accepted) return;
   addSubmapEdge(record.from, record.to, SubmapEdgeKind::Loop);
-  for (const CrossEdge& e : connections) {
-    if (e.a.isLive() == e.b.isLive())
-      throw Error("Topology: a loop connection joins a frozen vertex and a live one");
-    const VertexRef& live = e.a.isLive() ? e.a : e.b;
-    const VertexRef& frozen = e.a.isLive() ? e.b : e.a;
-    if (isRetired(frozen.submap))
-      throw Error("Topology: a loop connection into retired submap " + std::to_string(frozen.submap));
-    addPending(live.index, frozen);
-  }
+  for (const CrossEdge& e : connections) addPending((e.a.isLive() ? e.a : e.b).index, e.a.isLive() ? e.b : e.a);
 }
 
 void Topology::retire(int id) {
@@ -247,17 +249,34 @@ void Topology::retire(int id) {
   empty->finish();
   submaps_[id] = std::move(empty);  // holders of the old one keep theirs until they let it go
   std::vector<bool>().swap(cleared_[id]);
-  // Its links stay as empty entries (links() indices are stable), listed under neither end.
-  for (std::uint32_t l : links_of_[id]) {
-    SubmapLink& link = links_[l];
-    auto& other = links_of_[link.a == id ? link.b : link.a];
-    other.erase(std::remove(other.begin(), other.end(), l), other.end());
-    decltype(link.pairs)().swap(link.pairs);
+  // Its links go; the others keep their order, and every index into links() after one removed moves down
+  // (ComponentGraph::retire drops the same entries from its per-link progress).
+  if (!links_of_[id].empty()) {
+    std::vector<std::uint32_t> new_index(links_.size());
+    std::uint32_t kept = 0;
+    for (std::uint32_t l = 0; l < links_.size(); ++l) {
+      const bool gone = links_[l].a == id || links_[l].b == id;
+      new_index[l] = gone ? kNoLink : kept;
+      if (gone) continue;
+      if (kept != l) links_[kept] = std::move(links_[l]);  // never onto itself: a self-moved vector is emptied
+      ++kept;
+    }
+    links_.resize(kept);
+    for (auto& list : links_of_) {
+      std::size_t n = 0;
+      for (std::uint32_t l : list)
+        if (new_index[l] != kNoLink) list[n++] = new_index[l];
+      list.resize(n);
+    }
   }
   std::vector<std::uint32_t>().swap(links_of_[id]);
   pending_.erase(
       std::remove_if(pending_.begin(), pending_.end(), [&](const PendingEdge& e) { return e.frozen.submap == id; }),
       pending_.end());
+  loops_.erase(
+      std::remove_if(loops_.begin(), loops_.end(), [&](const LoopRecord& l) { return l.from == id || l.to == id; }),
+      loops_.end());
+  graph_.removeAnchor(id);
   retired_[id] = true;
   ++retired_count_;
 }

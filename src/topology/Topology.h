@@ -107,7 +107,7 @@ class Topology {
   // count of each, in the same order.
   std::vector<int> within(int id, int hops, std::vector<int>* hop_counts = nullptr) const;
   const std::vector<SubmapLink>& links() const { return links_; }
-  // Indices into links() of the links of submap id.
+  // Indices into links() of the links of submap id (valid until the next retire(), which removes links).
   const std::vector<std::uint32_t>& linksOf(int id) const;
   std::size_t crossEdgeCount() const;  // roadmap edges between frozen submaps, over all links
   // Edges from frozen vertices to live ones, sorted by live uid.
@@ -124,18 +124,23 @@ class Topology {
 
   // Records a loop candidate between submap `from` and the current one, measured T_from_current, and adds its
   // constraint to the pose graph (a rejected one with rejected_loop_sigma_scale); an accepted one also
-  // adds a topology edge and the given vertex connections as cross/pending edges (throws hitmap::Error for a
-  // connection into a retired submap).
+  // adds a topology edge and the given vertex connections as cross/pending edges (throws hitmap::Error, and
+  // changes nothing, for a loop from a retired submap or a connection into one).
   void addLoop(const LoopRecord& record, const Pose2& T_from_current, const std::vector<CrossEdge>& connections);
+  // The records of the loops handled, in order, but for those of retired submaps (dropped with them); the counts
+  // below take in every loop ever handled.
   const std::vector<LoopRecord>& loops() const { return loops_; }
+  std::size_t loopsAccepted() const { return loops_accepted_; }
+  std::size_t loopsRejected() const { return loops_rejected_; }
   // Solves the pose graph (anchors only).
   PoseGraph::Summary correct();
   const PoseGraph& poseGraph() const { return graph_; }
 
   // Retires a frozen submap whose place a later pass has mapped again (HiTMap::Params::retire_covered): its
-  // vertices, edges, links and frontier flags are dropped (submap(id) is then an empty submap with the same id,
-  // anchor and lattice), its anchor stays in the pose graph with every constraint on it, and its topology edges
-  // stay (the hop structure). Pending edges from its vertices are dropped; none are added later. Throws
+  // vertices, edges, links, frontier flags and loop records are dropped (submap(id) is then an empty submap with the
+  // same id, anchor and lattice), its anchor is held fixed in the pose graph where the last correction put it
+  // (PoseGraph::removeAnchor: its edges to anchors still solved stay, those to other retired ones go), and its
+  // topology edges stay (the hop structure). Pending edges from its vertices are dropped; none are added later. Throws
   // hitmap::Error for the current submap or an unknown id; retiring one twice does nothing.
   void retire(int id);
   bool isRetired(int id) const { return id >= 0 && static_cast<std::size_t>(id) < retired_.size() && retired_[id]; }
@@ -158,6 +163,8 @@ class Topology {
   void addPending(std::uint32_t live_uid, const VertexRef& frozen);
   std::pair<std::vector<PendingEdge>::iterator, std::vector<PendingEdge>::iterator> pendingOf(std::uint32_t uid);
 
+  static constexpr std::uint32_t kNoLink = 0xffffffffu;
+
   Params params_;
   std::vector<std::shared_ptr<Submap>> submaps_;
   std::vector<SubmapEdge> edges_;
@@ -166,6 +173,7 @@ class Topology {
   std::vector<std::vector<std::uint32_t>> links_of_;  // per submap
   std::vector<PendingEdge> pending_;  // sorted by live_uid
   std::vector<LoopRecord> loops_;
+  std::size_t loops_accepted_ = 0, loops_rejected_ = 0;
   std::vector<std::vector<bool>> cleared_;  // per submap, per vertex: frontier cleared
   std::vector<bool> retired_;               // per submap
   std::size_t retired_count_ = 0;

@@ -117,11 +117,16 @@ struct Drive {
 
   // Mean distance of the submap anchors from their true positions: as the pose graph has them now, and as the
   // drifted odometry had them.
-  double meanAnchorError() const {
+  // Over the submaps `counted` names (all when empty).
+  double meanAnchorError(const std::function<bool(int)>& counted = {}) const {
     double sum = 0.0;
-    for (std::size_t s = 0; s < true_anchors.size(); ++s)
+    std::size_t n = 0;
+    for (std::size_t s = 0; s < true_anchors.size(); ++s) {
+      if (counted && !counted(static_cast<int>(s))) continue;
       sum += (map->topology().anchorEstimate(static_cast<int>(s)).translation() - true_anchors[s].translation()).norm();
-    return sum / static_cast<double>(true_anchors.size());
+      ++n;
+    }
+    return sum / static_cast<double>(n);
   }
   double meanOdometryError() const {
     double sum = 0.0;
@@ -409,9 +414,15 @@ TEST(HiTMap, RetiringCoveredSubmapsKeepsAboutALapOfRoadmapAndStillCorrectsTheDri
   EXPECT_EQ(vertices, rt.frozenVertexCount());
   EXPECT_LT(rt.frozenVertexCount(), kt.frozenVertexCount());
   EXPECT_LT(retire.map->memory().topology, keep.map->memory().topology);
-  // The anchors (retired ones included) are still corrected: the mean error within 1.5x of keeping every submap's.
+  // A retired anchor is held where the last correction before it put it; no edge joins two of them.
+  for (int id = 0; id < static_cast<int>(rt.submapCount()); ++id)
+    EXPECT_EQ(rt.poseGraph().isRemoved(id), rt.isRetired(id)) << "submap " << id;
+  for (const auto& e : rt.poseGraph().edges()) EXPECT_FALSE(rt.isRetired(e.from) && rt.isRetired(e.to));
+  EXPECT_LT(rt.poseGraph().edges().size(), kt.poseGraph().edges().size());
+  // The anchors still in the graph are corrected as well as with every submap kept (within 1.5x), though the loops
+  // of the retired ones went with them.
   const double drift = retire.meanOdometryError();
-  const auto meanError = [](const Drive& d) { return d.meanAnchorError(); };
+  const auto meanError = [&](const Drive& d) { return d.meanAnchorError([&](int id) { return !rt.isRetired(id); }); };
   std::cout << "three laps: " << rt.submapCount() << " submaps, " << rt.retiredCount() << " retired; frozen vertices "
             << kt.frozenVertexCount() << " -> " << rt.frozenVertexCount() << ", stored bytes "
             << keep.map->memory().topology << " -> " << retire.map->memory().topology << "; loops " << keep.accepted

@@ -382,3 +382,57 @@ TEST(PoseGraph, BadInputThrowsNamingTheArgument) {
   EXPECT_EQ(PoseGraph::parseRobustLoss("huber"), PoseGraph::RobustLoss::kHuber);
   EXPECT_EQ(PoseGraph::robustLossName(PoseGraph::parseRobustLoss("cauchy")), "cauchy");
 }
+
+// Retiring submaps takes their anchors out (PoseGraph::removeAnchor): after the campus run's correction, anchors
+// 1-5 go, among them 4, the crossing's loop end. Edges between two removed anchors go; the rest stay, the removed
+// end held fixed, so solving again leaves every anchor where it was.
+TEST(PoseGraph, RemovedAnchorsAreHeldWhereTheCorrectionPutThem) {
+  const std::uint64_t seed = 7;
+  SCOPED_TRACE("seed " + std::to_string(seed));
+  const CampusRun run = driveCampus(seed);
+  ASSERT_EQ(run.loops.size(), 2u);  // 4 -> 12 and 0 -> 16
+  PoseGraph graph = buildGraph(run, campusParams(), run.loops);
+  ASSERT_TRUE(graph.optimize().converged);
+  const std::vector<Pose2> solved = graph.anchors();
+  const auto edgeList = [&] {
+    std::vector<std::pair<int, int>> list;
+    for (const PoseGraph::Edge& e : graph.edges()) list.emplace_back(e.from, e.to);
+    return list;
+  };
+
+  for (int id = 1; id <= 5; ++id) graph.removeAnchor(id);
+  graph.removeAnchor(3);  // twice: nothing
+  for (int id = 0; id < static_cast<int>(graph.anchorCount()); ++id)
+    EXPECT_EQ(graph.isRemoved(id), id >= 1 && id <= 5) << "anchor " << id;
+  std::vector<std::pair<int, int>> expected = {{0, 1}, {5, 6}};
+  for (int id = 6; id < 16; ++id) expected.emplace_back(id, id + 1);
+  expected.emplace_back(4, 12);
+  expected.emplace_back(0, 16);
+  EXPECT_EQ(edgeList(), expected);  // in the order they were added
+  EXPECT_EQ(graph.loopCount(), 2u);
+  EXPECT_THROW(graph.addLoop(3, 16, Pose2()), hitmap::Error);
+  EXPECT_THROW(graph.addOdometry(16, 2, Pose2()), hitmap::Error);
+
+  // Solved again: nothing moves (the removed anchors are held where the first solution put them, and the others
+  // were at their best given those).
+  ASSERT_TRUE(graph.optimize().converged);
+  double moved = 0.0;
+  for (int id = 0; id < static_cast<int>(graph.anchorCount()); ++id)
+    moved = std::max(moved, positionError(graph.anchor(id), solved[id]));
+  EXPECT_LT(moved, 1e-4);
+  for (int id = 1; id <= 5; ++id) EXPECT_EQ(graph.anchor(id).x, solved[id].x) << "a removed anchor is not solved";
+
+  // A new loop still moves the anchors left: 16 is told to sit 0.15 m (3 loop sigmas) off where it is relative to
+  // 12 (the loop from 0 holds it back).
+  graph.addLoop(12, 16, solved[12].inverse() * solved[16] * Pose2(0.15, 0.0, 0.0));
+  ASSERT_TRUE(graph.optimize().converged);
+  EXPECT_GT(positionError(graph.anchor(16), solved[16]), 0.02);
+  for (int id = 1; id <= 5; ++id) EXPECT_EQ(graph.anchor(id).x, solved[id].x) << "a removed anchor is not solved";
+
+  // Anchor 0 may go too; the edges then left all have an end not removed.
+  for (int id = 6; id <= 11; ++id) graph.removeAnchor(id);
+  graph.removeAnchor(0);
+  expected = {{11, 12}, {12, 13}, {13, 14}, {14, 15}, {15, 16}, {4, 12}, {0, 16}, {12, 16}};
+  EXPECT_EQ(edgeList(), expected);
+  EXPECT_EQ(graph.loopCount(), 3u);
+}

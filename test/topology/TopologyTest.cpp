@@ -514,6 +514,9 @@ TEST(Topology, RetiringTheCoveredFirstPassDropsItsRoadmapKeepsItsAnchorsAndLeave
   for (int id : left_out) dropped += t.submap(id)->vertexCount();
   const std::size_t frozen = t.frozenVertexCount(), bytes = t.memoryBytes(), graph_bytes = graph.memoryBytes();
   const std::size_t components = graph.componentCount();
+  ComponentGraph stale;  // taken in before, never told of the retirements
+  stale.update(t);
+  const std::size_t links = t.links().size();
 
   for (int id : left_out) {
     t.retire(id);
@@ -538,13 +541,19 @@ TEST(Topology, RetiringTheCoveredFirstPassDropsItsRoadmapKeepsItsAnchorsAndLeave
     EXPECT_EQ(graph.componentsOf(id), 0u);
     EXPECT_EQ(graph.componentOf(id, 0), -1);
   }
-  for (const auto& link : t.links()) {
-    if (t.isRetired(link.a) || t.isRetired(link.b)) {
-      EXPECT_TRUE(link.pairs.empty()) << link.a << "-" << link.b;
-    }
-  }
+  // Their links are gone; the others' indices moved down with them.
+  EXPECT_LT(t.links().size(), links);
+  for (const auto& link : t.links())
+    EXPECT_FALSE(t.isRetired(link.a) || t.isRetired(link.b)) << link.a << "-" << link.b;
+  std::size_t listed = 0;
   for (int id = 0; id < static_cast<int>(t.submapCount()); ++id)
-    for (std::uint32_t l : t.linksOf(id)) EXPECT_FALSE(t.isRetired(t.links()[l].a) || t.isRetired(t.links()[l].b));
+    for (std::uint32_t l : t.linksOf(id)) {
+      ASSERT_LT(l, t.links().size());
+      EXPECT_TRUE(t.links()[l].a == id || t.links()[l].b == id) << "link " << l << " listed under submap " << id;
+      ++listed;
+    }
+  EXPECT_EQ(listed, 2 * t.links().size());       // each under both ends
+  EXPECT_THROW(stale.update(t), hitmap::Error);  // its links are no longer the topology's
   for (const auto& p : t.pendingEdges()) EXPECT_FALSE(t.isRetired(p.frozen.submap));
 
   // The component graph retired in place equals one built afresh from the retired topology.
