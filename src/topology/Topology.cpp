@@ -123,8 +123,10 @@ void Topology::freeze(const roadmap::RoadmapUpdate& update) {
 void Topology::addSubmapEdge(int a, int b, SubmapEdgeKind kind) {
   if (a == b) return;
   if (a > b) std::swap(a, b);
-  for (const SubmapEdge& e : edges_)
-    if (e.a == a && e.b == b) return;  // one edge per pair: a loop between neighbours adds nothing
+  const auto& from_a = adjacency_[a];
+  if (std::find(from_a.begin(), from_a.end(), b) != from_a.end())
+    return;  // one edge per pair: a loop between
+             // neighbours adds nothing
   edges_.push_back({a, b, kind});
   adjacency_[a].push_back(b);
   adjacency_[b].push_back(a);
@@ -244,11 +246,15 @@ void Topology::retire(int id) {
   if (id == currentId()) throw Error("Topology: the current submap " + std::to_string(id) + " cannot be retired");
   if (retired_[id]) return;
   frozen_vertex_count_ -= old.vertexCount();
-  auto empty = std::make_shared<Submap>(id, old.anchorOdometry(), old.cellsPerInterval(), old.resolution(),
-                                        old.originBin(), old.firstFrame());
-  empty->finish();
-  submaps_[id] = std::move(empty);  // holders of the old one keep theirs until they let it go
+  if (!retired_submap_) {
+    retired_submap_ =
+        std::make_shared<Submap>(-1, Pose2(), old.cellsPerInterval(), old.resolution(), old.originBin(), 0);
+    retired_submap_->finish();
+  }
+  submaps_[id] = retired_submap_;  // holders of the old one keep theirs until they let it go
   std::vector<bool>().swap(cleared_[id]);
+  retired_[id] = true;
+  ++retired_count_;
   // Its links go; the others keep their order, and every index into links() after one removed moves down
   // (ComponentGraph::retire drops the same entries from its per-link progress).
   if (!links_of_[id].empty()) {
@@ -277,8 +283,6 @@ void Topology::retire(int id) {
       std::remove_if(loops_.begin(), loops_.end(), [&](const LoopRecord& l) { return l.from == id || l.to == id; }),
       loops_.end());
   graph_.removeAnchor(id);
-  retired_[id] = true;
-  ++retired_count_;
 }
 
 PoseGraph::Summary Topology::correct() { return graph_.optimize(); }
@@ -304,7 +308,9 @@ std::size_t Topology::frontierCount() const {
 
 std::size_t Topology::submapBytes() const {
   std::size_t bytes = submaps_.capacity() * sizeof(std::shared_ptr<Submap>) + links_.capacity() * sizeof(SubmapLink);
-  for (const auto& s : submaps_) bytes += s->memoryBytes();
+  for (const auto& s : submaps_)
+    if (s != retired_submap_) bytes += s->memoryBytes();
+  if (retired_submap_) bytes += retired_submap_->memoryBytes();
   for (const SubmapLink& l : links_) bytes += l.pairs.capacity() * sizeof(l.pairs[0]);
   return bytes;
 }
@@ -313,7 +319,9 @@ std::size_t Topology::memoryBytes() const {
   std::size_t bytes = sizeof(*this) - sizeof(graph_) + graph_.memoryBytes() + edges_.capacity() * sizeof(SubmapEdge) +
                       links_.capacity() * sizeof(SubmapLink) + loops_.capacity() * sizeof(LoopRecord) +
                       submaps_.capacity() * sizeof(std::shared_ptr<Submap>);
-  for (const auto& s : submaps_) bytes += s->memoryBytes();
+  for (const auto& s : submaps_)
+    if (s != retired_submap_) bytes += s->memoryBytes();
+  if (retired_submap_) bytes += retired_submap_->memoryBytes();
   for (const auto& a : adjacency_) bytes += sizeof(a) + a.capacity() * sizeof(int);
   for (const auto& l : links_of_) bytes += sizeof(l) + l.capacity() * sizeof(std::uint32_t);
   for (const SubmapLink& l : links_) bytes += l.pairs.capacity() * sizeof(l.pairs[0]);

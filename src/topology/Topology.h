@@ -137,11 +137,13 @@ class Topology {
   const PoseGraph& poseGraph() const { return graph_; }
 
   // Retires a frozen submap whose place a later pass has mapped again (HiTMap::Params::retire_covered): its
-  // vertices, edges, links, frontier flags and loop records are dropped (submap(id) is then an empty submap with the
-  // same id, anchor and lattice), its anchor is held fixed in the pose graph where the last correction put it
-  // (PoseGraph::removeAnchor: its edges to anchors still solved stay, those to other retired ones go), and its
-  // topology edges stay (the hop structure). Pending edges from its vertices are dropped; none are added later. Throws
-  // hitmap::Error for the current submap or an unknown id; retiring one twice does nothing.
+  // vertices, edges, links, frontier flags and loop records are dropped (submap(id) is then one empty submap, the
+  // same for every retired id: id -1, the lattice of the others, no anchor - that is anchorInOdometry's), its anchor
+  // is held fixed in the pose graph where the last correction put it (PoseGraph::removeAnchor: its edges to anchors
+  // still solved stay, those to other retired ones go), and its topology edges stay (the hop structure: a submap
+  // left out as covered may be joined to the others through retired ones alone). Pending edges from its vertices are
+  // dropped; none are added later. Throws hitmap::Error for the current submap or an unknown id; retiring one twice
+  // does nothing.
   void retire(int id);
   bool isRetired(int id) const { return id >= 0 && static_cast<std::size_t>(id) < retired_.size() && retired_[id]; }
   std::size_t retiredCount() const { return retired_count_; }
@@ -176,6 +178,7 @@ class Topology {
   std::size_t loops_accepted_ = 0, loops_rejected_ = 0;
   std::vector<std::vector<bool>> cleared_;  // per submap, per vertex: frontier cleared
   std::vector<bool> retired_;               // per submap
+  std::shared_ptr<Submap> retired_submap_;  // the empty submap every retired id hands out
   std::size_t retired_count_ = 0;
   PoseGraph graph_;
   Pose2 last_pose_;

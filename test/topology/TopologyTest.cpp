@@ -536,7 +536,8 @@ TEST(Topology, RetiringTheCoveredFirstPassDropsItsRoadmapKeepsItsAnchorsAndLeave
     EXPECT_EQ(t.neighbours(id), neighbours[id]) << "submap " << id;
     if (!retired) continue;
     EXPECT_EQ(t.submap(id)->vertexCount(), 0u);
-    EXPECT_EQ(t.submap(id)->anchorOdometry().x, anchors[id].x);  // no correction yet: T_O_M as at creation
+    EXPECT_EQ(t.submap(id), t.submap(left_out.front())) << "one empty submap for every retired id";
+    EXPECT_EQ(t.submap(id)->cellsPerInterval(), t.submap(t.currentId())->cellsPerInterval());
     EXPECT_TRUE(t.linksOf(id).empty());
     EXPECT_EQ(graph.componentsOf(id), 0u);
     EXPECT_EQ(graph.componentOf(id, 0), -1);
