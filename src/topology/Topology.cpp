@@ -123,10 +123,9 @@ void Topology::freeze(const roadmap::RoadmapUpdate& update) {
 void Topology::addSubmapEdge(int a, int b, SubmapEdgeKind kind) {
   if (a == b) return;
   if (a > b) std::swap(a, b);
+  // One edge per pair: a loop between neighbours adds nothing.
   const auto& from_a = adjacency_[a];
-  if (std::find(from_a.begin(), from_a.end(), b) != from_a.end())
-    return;  // one edge per pair: a loop between
-             // neighbours adds nothing
+  if (std::find(from_a.begin(), from_a.end(), b) != from_a.end()) return;
   edges_.push_back({a, b, kind});
   adjacency_[a].push_back(b);
   adjacency_[b].push_back(a);
