@@ -48,8 +48,8 @@ foreach(t CliTest SnapshotTest MappingBenchTest ConfigTest QueryBenchTest Naviga
   endif()
 endforeach()
 
-# The plotting scripts (scripts/plots.py) on a synthetic database. Debian's python (DESIGN 7): the interpreter CMake
-# finds may be a pyenv build without matplotlib.
+# The Python scripts' tests (test/scripts): scripts/plots.py on a synthetic database, scripts/soak_report.py's checks on
+# synthetic runs. Debian's python (DESIGN 7): the interpreter CMake finds may be a pyenv build without matplotlib.
 add_test(NAME plots COMMAND /usr/bin/python3 -m unittest discover -s "${CMAKE_CURRENT_SOURCE_DIR}/scripts"
          WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}")
 set_tests_properties(plots PROPERTIES LABELS scripts TIMEOUT 120)
