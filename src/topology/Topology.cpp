@@ -237,7 +237,10 @@ void Topology::addLoop(const LoopRecord& record, const Pose2& T_from_current, co
   ++(record.accepted ? loops_accepted_ : loops_rejected_);
   if (!record.accepted) return;
   addSubmapEdge(record.from, record.to, SubmapEdgeKind::Loop);
-  for (const CrossEdge& e : connections) addPending((e.a.isLive() ? e.a : e.b).index, e.a.isLive() ? e.b : e.a);
+  for (const CrossEdge& e : connections) {
+    const VertexRef& live = e.a.isLive() ? e.a : e.b;
+    addPending(live.index, e.a.isLive() ? e.b : e.a);
+  }
 }
 
 void Topology::retire(int id) {
@@ -315,15 +318,11 @@ std::size_t Topology::submapBytes() const {
 }
 
 std::size_t Topology::memoryBytes() const {
-  std::size_t bytes = sizeof(*this) - sizeof(graph_) + graph_.memoryBytes() + edges_.capacity() * sizeof(SubmapEdge) +
-                      links_.capacity() * sizeof(SubmapLink) + loops_.capacity() * sizeof(LoopRecord) +
-                      submaps_.capacity() * sizeof(std::shared_ptr<Submap>);
-  for (const auto& s : submaps_)
-    if (s != retired_submap_) bytes += s->memoryBytes();
-  if (retired_submap_) bytes += retired_submap_->memoryBytes();
+  // The stored roadmap (submaps and links), then the rest.
+  std::size_t bytes = submapBytes() + sizeof(*this) - sizeof(graph_) + graph_.memoryBytes() +
+                      edges_.capacity() * sizeof(SubmapEdge) + loops_.capacity() * sizeof(LoopRecord);
   for (const auto& a : adjacency_) bytes += sizeof(a) + a.capacity() * sizeof(int);
   for (const auto& l : links_of_) bytes += sizeof(l) + l.capacity() * sizeof(std::uint32_t);
-  for (const SubmapLink& l : links_) bytes += l.pairs.capacity() * sizeof(l.pairs[0]);
   for (const auto& c : cleared_) bytes += sizeof(c) + c.capacity() / 8;
   bytes += retired_.capacity() / 8;
   bytes += pending_.capacity() * sizeof(PendingEdge) + frozen_now_.capacity() * sizeof(frozen_now_[0]);
