@@ -54,17 +54,60 @@ bool PurePursuitController::arcIsFree(const Pose2& T_O_B, double v, double w, do
                                       const map::OccupancyGrid& map) const {
   const double length = std::abs(v) * duration_s;
   const int steps = std::max(1, static_cast<int>(std::ceil(length / params_.check_step_m)));
-  // A robot that stopped inside the inflated margin may move out of it: its first start_free_radius_m are not
-  // checked then. A robot on free space gets every point checked.
-  const bool escaping = !map.isFree(T_O_B.translation(), map::FreeMask::Strict);
+  // A robot that stopped inside a margin may move out of it: within its first start_free_radius_m that mask is not
+  // judged - neither mask inside the inflated obstacles' margin; inside the hidden cells' margin (a hidden cell may
+  // turn up beside a robot that arrived on cautious-free cells) the strict one, and the arc must end out of that
+  // margin (so that it leads away from the hidden cell, not in). A robot on cautious-free space gets every point
+  // judged.
+  const Vec2 start = T_O_B.translation();
+  const bool escaping_obstacles = !map.isFree(start, map::FreeMask::Strict);
+  const bool escaping_hidden = !map.isFree(start, map::FreeMask::Cautious);
   for (int i = 1; i <= steps; ++i) {
-    const Pose2 p = driveArc(T_O_B, v, w, duration_s * i / steps);
-    const double from_start = (p.translation() - T_O_B.translation()).norm();
-    if (escaping && from_start <= params_.start_free_radius_m) continue;
-    const bool near = !params_.cautious || from_start <= params_.near_radius_m;
-    if (!map.isFree(p.translation(), near ? map::FreeMask::Strict : map::FreeMask::Cautious)) return false;
+    const Vec2 p = driveArc(T_O_B, v, w, duration_s * i / steps).translation();
+    if (params_.keep_disc_off_unknown && sweepsUnknown(map, start, p)) return false;
+    const double from_start = (p - start).norm();
+    const bool leaving = from_start <= params_.start_free_radius_m;
+    if (escaping_obstacles && leaving) continue;
+    const bool near =
+        !params_.cautious || from_start <= params_.near_radius_m || (escaping_hidden && leaving && i < steps);
+    if (!map.isFree(p, near ? map::FreeMask::Strict : map::FreeMask::Cautious)) return false;
   }
   return true;
+}
+
+namespace {
+
+// A gap of at most three cells between known cells (fewer than three of its eight neighbours Unknown or off the
+// window): the sparse floor hits of a low sensor leave such gaps in the open, and nothing that could stop the
+// robot fits in one unseen.
+bool isUnknownHole(const map::OccupancyGrid& map, int ix, int iy) {
+  const map::WindowGrid& g = map.grid;
+  int unknown = 0;
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      if (dx == 0 && dy == 0) continue;
+      const int jx = ix + dx, jy = iy + dy;
+      if (jx < 0 || jy < 0 || jx >= g.size || jy >= g.size || map.classes[g.index(jx, jy)] == map::CellClass::Unknown)
+        ++unknown;
+    }
+  return unknown < 3;
+}
+
+}  // namespace
+
+bool PurePursuitController::sweepsUnknown(const map::OccupancyGrid& map, const Vec2& from_O, const Vec2& p_O) {
+  const map::WindowGrid& g = map.grid;
+  const double r = map.robot_radius_m, r2 = r * r;
+  int cx = 0, cy = 0;
+  if (!g.cellOf(p_O, cx, cy)) return true;
+  const int reach = static_cast<int>(std::ceil(r / g.resolution_m));
+  for (int iy = std::max(0, cy - reach); iy <= std::min(g.size - 1, cy + reach); ++iy)
+    for (int ix = std::max(0, cx - reach); ix <= std::min(g.size - 1, cx + reach); ++ix) {
+      if (map.classes[g.index(ix, iy)] != map::CellClass::Unknown) continue;
+      const Vec2 c = g.cellCenter(ix, iy);
+      if ((c - p_O).squaredNorm() <= r2 && (c - from_O).squaredNorm() > r2 && !isUnknownHole(map, ix, iy)) return true;
+    }
+  return false;
 }
 
 std::vector<Vec2> PurePursuitController::cutAtUnknown(const Vec2& robot, const std::vector<Vec2>& path,
@@ -72,8 +115,8 @@ std::vector<Vec2> PurePursuitController::cutAtUnknown(const Vec2& robot, const s
   if (cut) *cut = false;
   if (!params_.cautious || path.size() < 2) return path;
   const double step = 0.5 * map.grid.resolution_m;
-  // As for arcs (arcIsFree): a robot inside the inflated margin does not judge its first start_free_radius_m.
-  const bool escaping = !map.isFree(robot, map::FreeMask::Strict);
+  // As for arcs (arcIsFree): a robot inside the hidden cells' margin does not judge its first start_free_radius_m.
+  const bool escaping = !map.isFree(robot, map::FreeMask::Cautious);
   const double unjudged_m = std::max(params_.near_radius_m, escaping ? params_.start_free_radius_m : 0.0);
   std::vector<Vec2> out{path.front()};
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {

@@ -35,8 +35,18 @@ namespace hitmap::planners {
 // around, and a heading between the near and the far point may free an arc) and the status says Blocked, for the
 // planner to re-plan.
 // When the robot's own cell is not strictly free (it stopped inside the inflated margin of an obstacle), the
-// arc's first start_free_radius_m are not checked, so that it can move out instead of being stranded; on free
-// space every point is checked.
+// arc's first start_free_radius_m are not checked, so that it can move out instead of being stranded; when it is
+// strictly but not cautiously free (a hidden cell turned up beside it), they are checked against the strict mask
+// only, the arc must end cautious-free, and the path is not cut within them. On cautious-free space every point
+// is checked.
+//
+// keep_disc_off_unknown (off by default): the arc may also not bring the disc (map.robot_radius_m over cell
+// centres) over an Unknown cell that it does not cover where the robot stands, gaps of at most three cells in
+// the floor hits excepted. The cautious mask ignores Unknown cells no ray looked over, and a wall end beside the
+// camera's field of view is such a cell until seen: a robot turning into a door past it hit the jamb (bug trap,
+// goal box door; DESIGN 5.7). It is off by default because it changes every trajectory, and with it on the
+// frontier planner's run in the slopes scene drives beside a ramp's side wall that the map misreads (a face on a
+// cell boundary) and falls; see the README.
 //
 // Life cycle: stateless apart from Params; compute() once per frame.
 class PurePursuitController {
@@ -55,6 +65,8 @@ class PurePursuitController {
     double near_radius_m = 0.0;      // the strict mask applies nearer than this; the cautious one beyond
     double blocked_turn_rps = 0.5;   // the least turn rate when blocked (to look around)
     bool cautious = true;            // false: the strict mask everywhere (no cut at unknown space)
+    // true: the disc along the arc covers no Unknown cell it does not cover where the robot stands (class comment).
+    bool keep_disc_off_unknown = false;
   };
 
   enum class Status { Following, Reached, Blocked, NoPath };
@@ -77,6 +89,10 @@ class PurePursuitController {
   // True when the robot's centre stays on free cells along the arc (v, w) for duration_s from T_O_B (see the
   // class comment for a start inside the inflated margin).
   bool arcIsFree(const Pose2& T_O_B, double v_mps, double w_rps, double duration_s, const map::OccupancyGrid& map) const;
+
+  // True when the disc of map.robot_radius_m (cell centres) at p_O covers an Unknown cell that the disc at from_O
+  // does not cover, or p_O lies outside the window.
+  static bool sweepsUnknown(const map::OccupancyGrid& map, const Vec2& from_O, const Vec2& p_O);
 
   // The path from its start up to where it first enters a cell, inside the window and farther than near_radius_m
   // from `robot`, that is not cautious-free (the last point kept lies on a cautious-free cell); the whole path when

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -158,6 +159,97 @@ TEST(PurePursuitController, LeavesTheInflatedMarginItStoppedIn) {
   // Towards the wall it would not move: the first step into the margin's far side is checked.
   const auto towards = c.compute(Pose2(0.7, 0.0, 0.0), {{0.7, 0.0}, {3.0, 0.0}}, map);
   EXPECT_LT(towards.v_mps * c.params().horizon_s, 0.1 + 1e-9);
+}
+
+TEST(PurePursuitController, SweepsUnknownCountsTheUnknownCellsTheDiscWouldNewlyCover) {
+  // A 3 x 3 block of Unknown cells at x 1.0-1.3, y 0.0-0.3 and a lone Unknown cell (a gap in the floor hits) at
+  // (-0.95, 0.05); the disc is the map's inflation radius, 0.27 m, over cell centres.
+  const auto map = hitmap::test::makeMap(
+      70, kRes, Vec2i(-25, -25),
+      [](int gx, int gy) {
+        const bool block = gx >= 10 && gx <= 12 && gy >= 0 && gy <= 2;
+        return block || (gx == -10 && gy == 0) ? CellClass::Unknown : CellClass::Traversable;
+      },
+      0.27, /*unknown_hidden=*/false);
+  using C = PurePursuitController;
+  EXPECT_FALSE(C::sweepsUnknown(map, {0.5, 0.15}, {0.75, 0.15}));  // the nearest centre (1.05, 0.15) is 0.30 m away
+  EXPECT_TRUE(C::sweepsUnknown(map, {0.5, 0.15}, {0.80, 0.15}));   // 0.25 m: the disc would cover it
+  // Cells the disc covers where the robot stands do not count (the robot stands there without touching anything).
+  EXPECT_FALSE(C::sweepsUnknown(map, {0.80, 0.15}, {0.80, 0.17}));
+  EXPECT_TRUE(C::sweepsUnknown(map, {0.80, 0.15}, {0.90, 0.15}));    // but (1.15, 0.15) is new
+  EXPECT_FALSE(C::sweepsUnknown(map, {-1.5, 0.05}, {-0.95, 0.05}));  // a lone gap does not stop the robot
+  EXPECT_TRUE(C::sweepsUnknown(map, {4.0, 0.0}, {4.6, 0.0}));        // off the window
+}
+
+TEST(PurePursuitController, KeepsItsDiscOffAnUnseenDoorJamb) {
+  // A wall 0.2 m thick along y = 0 with a door at x -1.0..0.0. The wall west of the door was seen (NonTraversable);
+  // east of it, never (Unknown, not looked over: beside the camera's field of view), though it stands there too.
+  // The path turns into the door hugging its east jamb, as a backtrace through a bug trap's goal box did when the
+  // robot hit the jamb (DESIGN 5.7). Ground truth: the robot's 0.2 m disc against both wall pieces.
+  const auto unseen = hitmap::test::makeMap(
+      70, kRes, Vec2i(-25, -25),
+      [](int gx, int gy) {
+        if (gy < 0 || gy > 1 || (gx >= -10 && gx <= -1)) return CellClass::Traversable;
+        return gx >= 0 ? CellClass::Unknown : CellClass::NonTraversable;
+      },
+      0.27, /*unknown_hidden=*/false);
+  auto hitsWall = [](const Vec2& p) {
+    auto toBox = [&p](double x0, double x1) {
+      const double dx = std::max({x0 - p.x(), 0.0, p.x() - x1}), dy = std::max({0.0 - p.y(), 0.0, p.y() - 0.2});
+      return std::hypot(dx, dy);
+    };
+    return std::min(toBox(-2.5, -1.0), toBox(0.0, 4.5)) < 0.2;
+  };
+  const std::vector<Vec2> path{{0.35, 0.65}, {-0.12, 0.35}, {-0.12, -1.5}};
+  const Pose2 start(0.35, 0.65, -2.6);
+  // Every point of every executed arc, not just the frames' poses.
+  auto touches = [&](const PurePursuitController& c) {
+    Pose2 pose = start;
+    for (int frame = 0; frame < 80; ++frame) {
+      const auto cmd = c.compute(pose, path, unseen);
+      if (cmd.status == Status::Reached) break;
+      for (int k = 1; k <= 10; ++k)
+        if (hitsWall(hitmap::planners::driveArc(pose, cmd.v_mps, cmd.w_rps, kFrameS * k / 10).translation()))
+          return true;
+      pose = hitmap::planners::driveArc(pose, cmd.v_mps, cmd.w_rps, kFrameS);
+    }
+    return false;
+  };
+  ASSERT_TRUE(touches(PurePursuitController(PurePursuitController::Params{})))
+      << "the scene no longer tempts the default controller into the jamb";
+  PurePursuitController::Params keep_off;
+  keep_off.keep_disc_off_unknown = true;
+  EXPECT_FALSE(touches(PurePursuitController(keep_off)));
+}
+
+TEST(PurePursuitController, LeavesTheHiddenCellsMarginItStandsIn) {
+  // Hidden Unknown cells at x 1.0-1.3 (every Unknown cell is hidden here); the robot stands 0.3 m from their first
+  // centre: strictly free, but inside their cautious margin (the radius 0.2 m plus a cell). It arrived on
+  // cautious-free cells before they turned up. A path leading away is followed, not cut at the robot.
+  const auto map =
+      window([](int gx, int) { return gx >= 10 && gx <= 12 ? CellClass::Unknown : CellClass::Traversable; });
+  const PurePursuitController c(PurePursuitController::Params{});
+  const Pose2 start(0.75, 0.05, M_PI);
+  ASSERT_TRUE(map.isFree(start.translation(), hitmap::map::FreeMask::Strict));
+  ASSERT_FALSE(map.isFree(start.translation(), hitmap::map::FreeMask::Cautious));
+  const auto away = c.compute(start, {{0.75, 0.05}, {-1.5, 0.05}}, map);
+  EXPECT_EQ(away.status, Status::Following);
+  EXPECT_FALSE(away.cut);
+  EXPECT_GT(away.v_mps, 0.0);
+  // Re-planned from the robot each frame, as planners do (a path kept from the start would begin in the margin).
+  Pose2 pose = start;
+  PurePursuitController::Command cmd;
+  for (int frame = 0; frame < 100 && cmd.status != Status::Reached; ++frame) {
+    cmd = c.compute(pose, {pose.translation(), {-1.5, 0.05}}, map);
+    EXPECT_FALSE(cmd.cut) << "frame " << frame << " at " << pose.x;
+    pose = hitmap::planners::driveArc(pose, cmd.v_mps, cmd.w_rps, kFrameS);
+  }
+  EXPECT_EQ(cmd.status, Status::Reached);
+  EXPECT_LT(pose.x, -1.5 + c.params().goal_tolerance_m + 1e-9);
+  // Towards the hidden cells it does not creep: an arc must end out of the margin, and no arc brings the disc
+  // (0.2 m over cell centres) over a hidden cell.
+  const Episode towards = drive(c, Pose2(0.75, 0.05, 0.0), {{0.75, 0.05}, {3.0, 0.05}}, map, 20);
+  for (const Pose2& p : towards.poses) EXPECT_LT(p.x, 1.05 - 0.2) << p.x << ", " << p.y;
 }
 
 TEST(PurePursuitController, ReportsNoPathAndReachedAndRefusesBadParams) {

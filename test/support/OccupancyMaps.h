@@ -2,6 +2,7 @@
 
 // Synthetic local maps for tests of the layers above the local mapper (roadmap, topology).
 
+#include <cstdint>
 #include <vector>
 
 #include "hitmap/common/Types.h"
@@ -11,9 +12,11 @@
 namespace hitmap::test {
 
 // A window of size x size cells whose (0, 0) cell is global cell `origin`, classes from classOf(gx, gy) of the
-// global cell, inflated for a robot of radius_m.
+// global cell, inflated for a robot of radius_m. Unknown cells count as hidden (free_cautious keeps the disc off
+// them) unless unknown_hidden is false: then no cell was looked over, every Unknown cell is merely unobserved.
 template <typename F>
-map::OccupancyGrid makeMap(int size, double res, Vec2i origin, F classOf, double radius_m = 0.2) {
+map::OccupancyGrid makeMap(int size, double res, Vec2i origin, F classOf, double radius_m = 0.2,
+                           bool unknown_hidden = true) {
   map::WindowGrid g;
   g.size = size;
   g.resolution_m = res;
@@ -26,7 +29,8 @@ map::OccupancyGrid makeMap(int size, double res, Vec2i origin, F classOf, double
   map::Inflation inflation(ip);
   inflation.update(g, classes);
   map::OccupancyGrid out;
-  map::makeOccupancyGrid(classes, inflation, out);
+  const std::vector<std::uint8_t> nothing_looked_over(g.cellCount(), 0);
+  map::makeOccupancyGrid(classes, inflation, out, unknown_hidden ? nullptr : &nothing_looked_over);
   return out;
 }
 
