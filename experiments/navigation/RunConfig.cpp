@@ -53,6 +53,7 @@ RunConfigBinding::RunConfigBinding(io::ParamTable& t, RunConfig& c) : sensor_(c.
   HITMAP_PARAM(t, ctl, pc, near_radius_m, "the strict free mask applies nearer than this, the cautious one beyond");
   HITMAP_PARAM(t, ctl, pc, blocked_turn_rps, "least turn rate when blocked");
   HITMAP_PARAM(t, ctl, pc, cautious, "false: the strict mask everywhere (no cut at unknown space)");
+  HITMAP_PARAM(t, ctl, pc, leave_hidden_margin, "a robot inside the hidden cells' margin may leave it");
   HITMAP_PARAM(t, ctl, pc, keep_disc_off_unknown, "the arc may not bring the disc over Unknown cells it is not over");
   HITMAP_PARAM(t, ctl, c.agent, look_around_rps, "turn rate when the planner has no plan (NavigationAgent)");
   HITMAP_PARAM(t, ctl, c.agent, goal_follows_corrections,

@@ -55,13 +55,13 @@ bool PurePursuitController::arcIsFree(const Pose2& T_O_B, double v, double w, do
   const double length = std::abs(v) * duration_s;
   const int steps = std::max(1, static_cast<int>(std::ceil(length / params_.check_step_m)));
   // A robot that stopped inside a margin may move out of it: within its first start_free_radius_m that mask is not
-  // judged - neither mask inside the inflated obstacles' margin; inside the hidden cells' margin (a hidden cell may
-  // turn up beside a robot that arrived on cautious-free cells) the strict one, and the arc must end out of that
-  // margin (so that it leads away from the hidden cell, not in). A robot on cautious-free space gets every point
+  // judged - neither mask inside the inflated obstacles' margin; with leave_hidden_margin, inside the hidden cells'
+  // margin (a hidden cell may turn up beside a robot that arrived on cautious-free cells) the strict one, and the
+  // arc must end out of that margin (so that it leads away from the hidden cell, not in). Otherwise every point is
   // judged.
   const Vec2 start = T_O_B.translation();
   const bool escaping_obstacles = !map.isFree(start, map::FreeMask::Strict);
-  const bool escaping_hidden = !map.isFree(start, map::FreeMask::Cautious);
+  const bool escaping_hidden = params_.leave_hidden_margin && !map.isFree(start, map::FreeMask::Cautious);
   for (int i = 1; i <= steps; ++i) {
     const Vec2 p = driveArc(T_O_B, v, w, duration_s * i / steps).translation();
     if (params_.keep_disc_off_unknown && sweepsUnknown(map, start, p)) return false;
@@ -115,8 +115,10 @@ std::vector<Vec2> PurePursuitController::cutAtUnknown(const Vec2& robot, const s
   if (cut) *cut = false;
   if (!params_.cautious || path.size() < 2) return path;
   const double step = 0.5 * map.grid.resolution_m;
-  // As for arcs (arcIsFree): a robot inside the hidden cells' margin does not judge its first start_free_radius_m.
-  const bool escaping = !map.isFree(robot, map::FreeMask::Cautious);
+  // As for arcs (arcIsFree): a robot inside the inflated margin (with leave_hidden_margin, inside the hidden cells'
+  // margin) does not judge its first start_free_radius_m.
+  const bool escaping =
+      !map.isFree(robot, params_.leave_hidden_margin ? map::FreeMask::Cautious : map::FreeMask::Strict);
   const double unjudged_m = std::max(params_.near_radius_m, escaping ? params_.start_free_radius_m : 0.0);
   std::vector<Vec2> out{path.front()};
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {

@@ -35,18 +35,19 @@ namespace hitmap::planners {
 // around, and a heading between the near and the far point may free an arc) and the status says Blocked, for the
 // planner to re-plan.
 // When the robot's own cell is not strictly free (it stopped inside the inflated margin of an obstacle), the
-// arc's first start_free_radius_m are not checked, so that it can move out instead of being stranded; when it is
-// strictly but not cautiously free (a hidden cell turned up beside it), they are checked against the strict mask
-// only, the arc must end cautious-free, and the path is not cut within them. On cautious-free space every point
-// is checked.
+// arc's first start_free_radius_m are not checked, so that it can move out instead of being stranded; on free
+// space every point is checked.
 //
-// keep_disc_off_unknown (off by default): the arc may also not bring the disc (map.robot_radius_m over cell
-// centres) over an Unknown cell that it does not cover where the robot stands, gaps of at most three cells in
-// the floor hits excepted. The cautious mask ignores Unknown cells no ray looked over, and a wall end beside the
-// camera's field of view is such a cell until seen: a robot turning into a door past it hit the jamb (bug trap,
-// goal box door; DESIGN 5.7). It is off by default because it changes every trajectory, and with it on the
-// frontier planner's run in the slopes scene drives beside a ramp's side wall that the map misreads (a face on a
-// cell boundary) and falls; see the README.
+// Two rules for unseen space, off by default (each changes trajectories, and the conformance runs were not
+// repeated with them on; see the README):
+// - leave_hidden_margin: when the robot's cell is strictly but not cautiously free (a hidden cell turned up beside
+//   it after it arrived), its first start_free_radius_m are checked against the strict mask only, the arc must
+//   end cautious-free, and the path is not cut within them. Without it such a robot's path is cut at the robot,
+//   which reports Reached there until the planner plans elsewhere.
+// - keep_disc_off_unknown: the arc may not bring the disc (map.robot_radius_m over cell centres) over an Unknown
+//   cell that it does not cover where the robot stands, gaps of at most three cells in the floor hits excepted.
+//   The cautious mask ignores Unknown cells no ray looked over, and a wall end beside the camera's field of view
+//   is such a cell until seen: a robot turning into a door past it hit the jamb (bug trap, goal box door).
 //
 // Life cycle: stateless apart from Params; compute() once per frame.
 class PurePursuitController {
@@ -65,6 +66,8 @@ class PurePursuitController {
     double near_radius_m = 0.0;      // the strict mask applies nearer than this; the cautious one beyond
     double blocked_turn_rps = 0.5;   // the least turn rate when blocked (to look around)
     bool cautious = true;            // false: the strict mask everywhere (no cut at unknown space)
+    // true: a robot inside the hidden cells' margin may leave it (class comment).
+    bool leave_hidden_margin = false;
     // true: the disc along the arc covers no Unknown cell it does not cover where the robot stands (class comment).
     bool keep_disc_off_unknown = false;
   };

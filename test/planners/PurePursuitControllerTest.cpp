@@ -225,11 +225,19 @@ TEST(PurePursuitController, KeepsItsDiscOffAnUnseenDoorJamb) {
 TEST(PurePursuitController, LeavesTheHiddenCellsMarginItStandsIn) {
   // Hidden Unknown cells at x 1.0-1.3 (every Unknown cell is hidden here); the robot stands 0.3 m from their first
   // centre: strictly free, but inside their cautious margin (the radius 0.2 m plus a cell). It arrived on
-  // cautious-free cells before they turned up. A path leading away is followed, not cut at the robot.
+  // cautious-free cells before they turned up. With leave_hidden_margin a path leading away is followed, not cut at
+  // the robot.
   const auto map =
       window([](int gx, int) { return gx >= 10 && gx <= 12 ? CellClass::Unknown : CellClass::Traversable; });
-  const PurePursuitController c(PurePursuitController::Params{});
+  PurePursuitController::Params params;
+  params.leave_hidden_margin = true;
+  const PurePursuitController c(params);
   const Pose2 start(0.75, 0.05, M_PI);
+  // Without the rule the path is cut at the robot, which reports Reached where it stands.
+  const auto stays =
+      PurePursuitController(PurePursuitController::Params{}).compute(start, {{0.75, 0.05}, {-1.5, 0.05}}, map);
+  EXPECT_EQ(stays.status, Status::Reached);
+  EXPECT_TRUE(stays.cut);
   ASSERT_TRUE(map.isFree(start.translation(), hitmap::map::FreeMask::Strict));
   ASSERT_FALSE(map.isFree(start.translation(), hitmap::map::FreeMask::Cautious));
   const auto away = c.compute(start, {{0.75, 0.05}, {-1.5, 0.05}}, map);
