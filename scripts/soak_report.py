@@ -37,6 +37,7 @@ def main(argv):
     print("|---|---|---|---|---|---|---|")
     tenths = []
     stored_tenths = []  # (stored bytes, explored m2)
+    last_rows = []  # each tenth's last frame
     for t in range(10):
         part = rows[t * n // 10:(t + 1) * n // 10]
         for row in part:
@@ -55,6 +56,7 @@ def main(argv):
         stored = int(last["topology_bytes"]) + int(last["seen_bytes"])  # HiTMapMemory: what grows with the area
         ms = sorted(float(p["total_ms"]) for p in part)
         tenths.append(active)
+        last_rows.append(last)
         stored_tenths.append((stored, len(seen)))
         print(f"| {t + 1} | {last['frame']} | {len(seen)} | {active} | {stored} | {stored / len(seen):.0f} | "
               f"{ms[len(ms) // 2]:.2f} |")
@@ -70,6 +72,12 @@ def main(argv):
         (s3, a3) = stored_tenths[2]
         print(f"stored bytes, third to last tenth: {s3} -> {s10} ({s10 / s3:.2f}x; explored area {a10 / a3:.2f}x); "
               f"fifth to last: {s5} -> {s10} ({s10 / s5:.2f}x; explored area {a10 / a5:.2f}x)")
+        # Where the second half's growth went: the submaps' store and the odometry-frame seen mask (drift moves
+        # the patrol over new cells of the odometry frame, so the mask grows though the true area does not).
+        r5, r10 = last_rows[4], last_rows[9]
+        counts = "".join(f", {k} {r5[k]} -> {r10[k]}" for k in ("submaps", "vertices") if k in r5)
+        print(f"second half: topology {r5['topology_bytes']} -> {r10['topology_bytes']} bytes, seen mask "
+              f"{r5['seen_bytes']} -> {r10['seen_bytes']} bytes{counts}")
         if s10 / s5 > 1.1 * (a10 / a5):
             print("stored memory grew faster than the explored area over the second half")
             bad = True
