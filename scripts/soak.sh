@@ -5,6 +5,8 @@
 # (controller.goal_follows_corrections): left in the drifting odometry frame, the robot stops where it believes a
 # corner is, metres from the true one, after a few laps. A patrol drives past every place once a lap; the local
 # area leaves out an earlier lap's submap that a later one covers (map.local_area.skip_covered, 120 m of travel on).
+# The seen mask forgets the tiles no frame touched for 4000 frames (map.seen_forget_frames; about 1.3 laps at 100 m):
+# it is kept in the drifting odometry frame, where the laps come back at other coordinates.
 # Usage: scripts/soak.sh [FRAMES] [SIZE_M] [OUT] [--set KEY=VALUE ...] (defaults 20000 frames, 100 m, results/soak;
 # the --set options go to `hitmap navigate` after the soak's own). Needs the build (scripts/build.sh build).
 set -euo pipefail
@@ -22,7 +24,7 @@ start=$(date +%s)
 "$root/build/bin/hitmap" navigate --world "scene:large?size_m=$size" --start 3,3,0 "${via[@]}" --goal "$far,3" \
   --max-frames "$frames" --set episode.place_recognition=true --set episode.drift.trans_noise_per_m=0.01 \
   --set episode.drift.rot_noise_per_m=0.002 --set episode.goal_tolerance_m=1.5 --set episode.stuck_window_s=120 \
-  --set controller.goal_follows_corrections=true "${@:4}" \
+  --set controller.goal_follows_corrections=true --set map.seen_forget_frames=4000 "${@:4}" \
   --out "$out" > "$out/stdout.txt"
 echo "soak: $(( $(date +%s) - start )) s of wall time"
 /usr/bin/python3 "$root/scripts/soak_report.py" "$out"

@@ -61,4 +61,5 @@ initial_ground_radius_m: 0.0             # unknown cells this near the first pos
 initial_ground_sigma_m: 0.02             # standard deviation of that assumed ground
 footprint_ground_radius_m: 0.0           # unknown cells this near the robot are assumed ground every frame (0: off)
 remember_seen: true                      # cells the rolling window forgot make no frontier (map::SeenMask)
+seen_forget_frames: 0                    # the seen mask forgets tiles untouched this many frames (0: never)
 hide_unknown_beside_obstacles: true      # unknown cells next to an obstacle count as hidden for the mask the controller drives on

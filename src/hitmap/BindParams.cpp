@@ -16,6 +16,8 @@ void bindParams(io::ParamTable& table, const std::string& prefix, LocalMapper::P
   HITMAP_PARAM(table, prefix, p, initial_ground_sigma_m, "standard deviation of that assumed ground");
   HITMAP_PARAM(table, prefix, p, footprint_ground_radius_m, "unknown cells this near the robot are assumed ground every frame (0: off)");
   HITMAP_PARAM(table, prefix, p, remember_seen, "cells the rolling window forgot make no frontier (map::SeenMask)");
+  HITMAP_PARAM(table, prefix, p, seen_forget_frames,
+               "the seen mask forgets tiles untouched this many frames (0: never)");
   HITMAP_PARAM(table, prefix, p, hide_unknown_beside_obstacles,
                "unknown cells next to an obstacle count as hidden for the mask the controller drives on");
 }

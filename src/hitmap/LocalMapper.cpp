@@ -2,18 +2,30 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <string>
 
 #include "hitmap/common/Error.h"
 #include "hitmap/common/Timer.h"
 
 namespace hitmap {
 
+namespace {
+
+std::uint32_t seenForgetFrames(int frames) {
+  if (frames < 0) throw Error("LocalMapper: seen_forget_frames must be >= 0 (0: never), got " + std::to_string(frames));
+  return static_cast<std::uint32_t>(frames);
+}
+
+}  // namespace
+
 LocalMapper::LocalMapper(const Params& params)
     : params_(params),
       elevation_(params.elevation),
       traversability_(params.traversability),
       inflation_(params.inflation),
-      detector_(params.frontiers) {
+      detector_(params.frontiers),
+      seen_(seenForgetFrames(params.seen_forget_frames)) {
   if (!std::isfinite(params.initial_ground_radius_m) || params.initial_ground_radius_m < 0.0)
     throw Error("LocalMapper: initial_ground_radius_m must be finite and >= 0");
   if (!std::isfinite(params.initial_ground_sigma_m) || !(params.initial_ground_sigma_m > 0.0))

@@ -1,6 +1,7 @@
 #include "hitmap/map/SeenMask.h"
 
 #include <cmath>
+#include <iterator>
 #include <string>
 
 #include "hitmap/common/Error.h"
@@ -31,6 +32,7 @@ void SeenMask::mark(const WindowGrid& g, const std::vector<CellClass>& classes) 
     throw Error("SeenMask: " + std::to_string(classes.size()) + " classes for a window of " +
                 std::to_string(g.cellCount()) + " cells");
   checkResolution(g);
+  ++marks_;
   std::int64_t gx0 = 0, gy0 = 0;
   originCell(g, gx0, gy0);
   for (int iy = 0; iy < g.size; ++iy) {
@@ -43,18 +45,23 @@ void SeenMask::mark(const WindowGrid& g, const std::vector<CellClass>& classes) 
       const std::int64_t tx = gx >> kTileBits;
       if (tile == nullptr || tx != tile_x) {
         Tile& t = tiles_[key(tx, gy >> kTileBits)];
-        if (t.empty()) t.assign(kTile, 0);
+        if (t.rows.empty()) t.rows.assign(kTile, 0);
+        t.last_mark = marks_;
         tile = &t;
         tile_x = tx;
       }
-      (*tile)[static_cast<std::size_t>(gy & (kTile - 1))] |= std::uint64_t{1} << (gx & (kTile - 1));
+      tile->rows[static_cast<std::size_t>(gy & (kTile - 1))] |= std::uint64_t{1} << (gx & (kTile - 1));
     }
   }
+  if (forget_after_marks_ == 0) return;
+  for (auto it = tiles_.begin(); it != tiles_.end();)
+    it = marks_ - it->second.last_mark >= forget_after_marks_ ? tiles_.erase(it) : std::next(it);
 }
 
 bool SeenMask::seen(std::int64_t gx, std::int64_t gy) const {
   const auto it = tiles_.find(key(gx >> kTileBits, gy >> kTileBits));
-  return it != tiles_.end() && ((it->second[static_cast<std::size_t>(gy & (kTile - 1))] >> (gx & (kTile - 1))) & 1u);
+  return it != tiles_.end() &&
+         ((it->second.rows[static_cast<std::size_t>(gy & (kTile - 1))] >> (gx & (kTile - 1))) & 1u);
 }
 
 void SeenMask::unroll(const WindowGrid& g, std::vector<std::uint8_t>& out) const {
@@ -64,7 +71,7 @@ void SeenMask::unroll(const WindowGrid& g, std::vector<std::uint8_t>& out) const
   originCell(g, gx0, gy0);
   for (int iy = 0; iy < g.size; ++iy) {
     const std::int64_t gy = gy0 + iy;
-    const Tile* tile = nullptr;
+    const std::vector<std::uint64_t>* tile = nullptr;
     std::int64_t tile_x = 0;
     bool looked_up = false;
     for (int ix = 0; ix < g.size; ++ix) {
@@ -72,7 +79,7 @@ void SeenMask::unroll(const WindowGrid& g, std::vector<std::uint8_t>& out) const
       const std::int64_t tx = gx >> kTileBits;
       if (!looked_up || tx != tile_x) {
         const auto it = tiles_.find(key(tx, gy >> kTileBits));
-        tile = it == tiles_.end() ? nullptr : &it->second;
+        tile = it == tiles_.end() ? nullptr : &it->second.rows;
         tile_x = tx;
         looked_up = true;
       }
@@ -85,10 +92,11 @@ void SeenMask::unroll(const WindowGrid& g, std::vector<std::uint8_t>& out) const
 void SeenMask::clear() {
   tiles_.clear();
   resolution_m_ = 0.0;
+  marks_ = 0;
 }
 
 std::size_t SeenMask::memoryBytes() const {
-  // A tile's words plus the hash node (key, vector header, next pointer, bucket).
+  // A tile's words plus the hash node (key, vector header and stamp, next pointer, bucket).
   return tiles_.size() * (kTile * sizeof(std::uint64_t) + sizeof(std::int64_t) + sizeof(Tile) + 2 * sizeof(void*));
 }
 

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "hitmap/common/Error.h"
 #include "hitmap/common/Rng.h"
 #include "hitmap/sim/Lidar.h"
 #include "hitmap/world/HeightFieldRayCaster.h"
@@ -105,4 +106,17 @@ TEST(LocalMapper, FootprintGroundMakesTheCellsUnderTheRobotKnownEveryUpdate) {
     if (radius == 0.0) EXPECT_EQ(known, 0);
     else EXPECT_GE(known, 3 * 9);  // at least the 3 x 3 cells around each pose
   }
+}
+
+TEST(LocalMapper, RefusesANegativeSeenForgetFramesNamingIt) {
+  LocalMapper::Params p;
+  p.seen_forget_frames = -1;
+  try {
+    LocalMapper mapper(p);
+    FAIL() << "seen_forget_frames -1 accepted";
+  } catch (const hitmap::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("seen_forget_frames"), std::string::npos) << e.what();
+  }
+  p.seen_forget_frames = 0;
+  EXPECT_NO_THROW(LocalMapper{p});
 }

@@ -74,3 +74,29 @@ TEST(SeenMask, RefusesAResolutionChangeAndAMismatchedClassVector) {
     EXPECT_NE(std::string(e.what()).find("SeenMask: 3 classes for a window of 16 cells"), std::string::npos) << e.what();
   }
 }
+
+TEST(SeenMask, ForgetsTheTilesNoMarkTouchedForForgetAfterMarks) {
+  // Two places 20 m apart (tiles (0, 0) and (3, 0) of 6.4 m): the robot marks the first once, then the second
+  // every frame. With forget_after_marks 3 the first tile goes on the third mark after its last one; the second,
+  // touched every time, stays. Without forgetting both stay.
+  const WindowGrid here = window(10, 0.1, 0.0, 0.0), there = window(10, 0.1, 20.0, 0.0);
+  const std::vector<CellClass> known(here.cellCount(), CellClass::Traversable);
+  SeenMask forgetting(3), keeping;
+  for (SeenMask* m : {&forgetting, &keeping}) m->mark(here, known);  // mark 1 touches tile (0, 0)
+  for (int k = 2; k <= 3; ++k) {
+    for (SeenMask* m : {&forgetting, &keeping}) m->mark(there, known);
+    EXPECT_TRUE(forgetting.seen(0, 0)) << "mark " << k;  // 1 and 2 marks since: kept
+  }
+  for (SeenMask* m : {&forgetting, &keeping}) m->mark(there, known);  // mark 4: 3 marks since tile (0, 0)'s last
+  EXPECT_FALSE(forgetting.seen(0, 0));
+  EXPECT_TRUE(forgetting.seen(200, 0));
+  EXPECT_EQ(forgetting.tileCount(), 1u);
+  EXPECT_TRUE(keeping.seen(0, 0));
+  EXPECT_EQ(keeping.tileCount(), 2u);
+  EXPECT_LT(forgetting.memoryBytes(), keeping.memoryBytes());
+  // Marked again, the place is remembered anew; clear() restarts the count.
+  forgetting.mark(here, known);
+  EXPECT_TRUE(forgetting.seen(0, 0));
+  forgetting.clear();
+  EXPECT_EQ(forgetting.tileCount(), 0u);
+}
