@@ -49,8 +49,8 @@ class LocalMapper {
     // frontier. false: every Unknown cell in the window does (the window alone, as GEM's local map).
     bool remember_seen = true;
     // The seen mask forgets a 6.4 m tile no update has touched for this many frames (map::SeenMask: in a long
-    // drifted run it would grow with the driving). 0: never; the episodes' 1500-4000 frames are shorter than any
-    // value a patrol needs.
+    // drifted run it would grow with the driving). 0 (the default): never. scripts/soak.sh uses 4000, about 1.3
+    // laps of its patrol; the experiments' episodes (1500-4000 frames) leave it off.
     int seen_forget_frames = 0;
     // Unknown cells next to an obstacle cell count as hidden for the cautious mask the controller drives on
     // (map::makeOccupancyGrid): a wall seen up to the edge of the camera's field of view goes on beyond it.
