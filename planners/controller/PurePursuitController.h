@@ -38,8 +38,8 @@ namespace hitmap::planners {
 // arc's first start_free_radius_m are not checked, so that it can move out instead of being stranded; on free
 // space every point is checked.
 //
-// Two rules for unseen space, off by default (each changes trajectories, and with them on the frontier planner
-// fails two conformance runs, README section Navigation):
+// Two rules for unseen space, off by default (each changes trajectories, and with them on 4 of the 176
+// conformance runs fail, README section Navigation):
 // - leave_hidden_margin: when the robot's cell is strictly but not cautiously free (a hidden cell turned up beside
 //   it after it arrived), its first start_free_radius_m are checked against the strict mask only, the arc must
 //   end cautious-free, and the path is not cut within them. Without it such a robot's path is cut at the robot,
