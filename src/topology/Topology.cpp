@@ -238,8 +238,8 @@ void Topology::addLoop(const LoopRecord& record, const Pose2& T_from_current, co
   if (!record.accepted) return;
   addSubmapEdge(record.from, record.to, SubmapEdgeKind::Loop);
   for (const CrossEdge& e : connections) {
-    const VertexRef& live = e.a.isLive() ? e.a : e.b;
-    addPending(live.index, e.a.isLive() ? e.b : e.a);
+    const bool a_live = e.a.isLive();
+    addPending((a_live ? e.a : e.b).index, a_live ? e.b : e.a);
   }
 }
 
