@@ -37,9 +37,9 @@ namespace ob = ompl::base;
 namespace {
 
 constexpr std::uint8_t kLocalAreaKinds = 5;  // LocalAreaEdgeKind::Live .. Stitch
-constexpr std::uint8_t kSubmapKinds = 3;     // SubmapEdgeKind::Sequential .. Adjacent
+constexpr std::uint8_t kSubmapKinds = 4;     // SubmapEdgeKind::Sequential .. Bridged
 constexpr const char* kLocalAreaNames[kLocalAreaKinds] = {"live", "submap", "cross", "pending", "stitch"};
-constexpr const char* kSubmapNames[kSubmapKinds] = {"sequential", "loop", "adjacent"};
+constexpr const char* kSubmapNames[kSubmapKinds] = {"sequential", "loop", "adjacent", "bridged"};
 
 // PlannerData::clear() in OMPL 1.5.2 keeps its state-to-index map and its start and goal index lists: a cleared
 // PlannerData still reports the old start/goal vertices, and addVertex() takes a new state allocated where an
@@ -326,6 +326,7 @@ const char* edgeColour(const std::string& kind) {
   if (kind == "sequential") return "blue";
   if (kind == "loop") return "red";
   if (kind == "adjacent") return "purple";
+  if (kind == "bridged") return "violet";
   return "black";
 }
 

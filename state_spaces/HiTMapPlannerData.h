@@ -79,7 +79,7 @@ class HiTMapEdge : public ompl::base::PlannerDataEdge {
   topology::LocalAreaEdgeKind localAreaKind() const;
   topology::SubmapEdgeKind submapKind() const;
   double length() const { return length_m_; }
-  const char* kindName() const;  // "live", "submap", "cross", "pending" / "sequential", "loop", "adjacent"
+  const char* kindName() const;  // "live", "submap", "cross", "pending" / "sequential", "loop", "adjacent", "bridged"
 
   ompl::base::PlannerDataEdge* clone() const override { return new HiTMapEdge(*this); }
 

@@ -82,10 +82,10 @@ class HiTMap {
     int loops_per_submap = 2;
     // A submap the local area leaves out as covered by a later pass (local_area.skip_covered, so 0 there retires
     // nothing) whose covering submaps are all frozen and older than the current one
-    // (LocalArea::submapsCoveredForGood) is retired for good (Topology::retire): its roadmap, links and loop records
-    // leave the stored layer and the component graph, its anchor is held fixed in the pose graph where the last
-    // correction put it (the edges to anchors still solved stay, PoseGraph::removeAnchor). A patrol then keeps about
-    // one lap of roadmap, not one per lap. Loop candidates in a retired submap are skipped (counted by
+    // (LocalArea::submapsCoveredForGood) is retired for good (Topology::retire): its roadmap, topology edges, links
+    // and loop records leave the stored layer and the component graph, its anchor is held fixed in the pose graph where
+    // the last correction put it (the edges to anchors still solved stay, PoseGraph::removeAnchor). A patrol then keeps
+    // about one lap of roadmap, not one per lap. Loop candidates in a retired submap are skipped (counted by
     // skippedLoops()); a place recognizer should forget its keyframes (retiredThisFrame()).
     bool retire_covered = true;
   };

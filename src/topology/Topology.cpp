@@ -28,25 +28,31 @@ bool Topology::advance(const Pose2& T_O_B, std::uint32_t frame, int cells_per_in
   if (has_pose_) travelled_m_ += (T_O_B.translation() - last_pose_.translation()).norm();
   last_pose_ = T_O_B;
   has_pose_ = true;
-  if (!submaps_.empty() && travelled_m_ < params_.submap_interval_m) return false;
+  if (!slot_.empty() && travelled_m_ < params_.submap_interval_m) return false;
 
-  const int id = static_cast<int>(submaps_.size());
+  const int id = static_cast<int>(slot_.size());
   const std::int64_t cx = static_cast<std::int64_t>(std::floor(T_O_B.x / resolution_m));
   const std::int64_t cy = static_cast<std::int64_t>(std::floor(T_O_B.y / resolution_m));
-  adjacency_.resize(id + 1);
-  links_of_.resize(id + 1);
-  cleared_.resize(id + 1);
-  retired_.resize(id + 1, false);
-  if (!submaps_.empty()) {
-    submaps_.back()->finish();
-    const int prev = id - 1;
-    graph_.addAnchorAfter(prev, submaps_.back()->anchorOdometry().inverse() * T_O_B);
-    addSubmapEdge(prev, id, SubmapEdgeKind::Sequential);
+  if (id > 0) {
+    Submap& prev = *entry(id - 1).submap;  // the current one, never retired
+    prev.finish();
+    graph_.addAnchorAfter(id - 1, prev.anchorOdometry().inverse() * T_O_B);
   } else {
     graph_.addAnchor(T_O_B);
   }
-  submaps_.push_back(std::make_shared<Submap>(id, T_O_B, cells_per_interval, resolution_m,
-                                              roadmap::BinKey{roadmap::binOfCell(cx, cells_per_interval), roadmap::binOfCell(cy, cells_per_interval)}, frame));
+  std::uint32_t slot = 0;
+  if (free_entries_.empty()) {
+    slot = static_cast<std::uint32_t>(entries_.size());
+    entries_.emplace_back();
+  } else {
+    slot = free_entries_.back();
+    free_entries_.pop_back();
+  }
+  slot_.push_back(slot);
+  entries_[slot].submap = std::make_shared<Submap>(
+      id, T_O_B, cells_per_interval, resolution_m,
+      roadmap::BinKey{roadmap::binOfCell(cx, cells_per_interval), roadmap::binOfCell(cy, cells_per_interval)}, frame);
+  if (id > 0) addSubmapEdge(id - 1, id, SubmapEdgeKind::Sequential);
   travelled_m_ = 0.0;
   return true;
 }
@@ -74,9 +80,9 @@ void Topology::freeze(const roadmap::RoadmapUpdate& update) {
     pending_.erase(range.first, range.second);
   }
   if (update.leaving_vertices.empty()) return;
-  if (submaps_.empty()) throw Error("Topology: freeze() before the first advance()");
-  Submap& current = *submaps_.back();
-  const int cid = current.id();
+  if (slot_.empty()) throw Error("Topology: freeze() before the first advance()");
+  const int cid = currentId();
+  Submap& current = *entry(cid).submap;
 
   // Leaving uid -> its frozen index, sorted by uid (the roadmap hands them out in any order).
   frozen_now_.clear();
@@ -90,7 +96,7 @@ void Topology::freeze(const roadmap::RoadmapUpdate& update) {
     index = it->second;
     return true;
   };
-  cleared_[cid].resize(current.vertexCount(), false);
+  entry(cid).cleared.resize(current.vertexCount(), false);
 
   for (const roadmap::RoadmapEdge& e : update.leaving_edges) {
     std::uint32_t ia = 0, ib = 0;
@@ -124,11 +130,11 @@ void Topology::addSubmapEdge(int a, int b, SubmapEdgeKind kind) {
   if (a == b) return;
   if (a > b) std::swap(a, b);
   // One edge per pair: a loop between neighbours adds nothing.
-  const auto& from_a = adjacency_[a];
+  std::vector<int>& from_a = entry(a).adjacency;
   if (std::find(from_a.begin(), from_a.end(), b) != from_a.end()) return;
   edges_.push_back({a, b, kind});
-  adjacency_[a].push_back(b);
-  adjacency_[b].push_back(a);
+  from_a.push_back(b);
+  entry(b).adjacency.push_back(a);
 }
 
 void Topology::addCrossEdge(const VertexRef& a_in, const VertexRef& b_in) {
@@ -136,13 +142,14 @@ void Topology::addCrossEdge(const VertexRef& a_in, const VertexRef& b_in) {
   const VertexRef& a = swap ? b_in : a_in;
   const VertexRef& b = swap ? a_in : b_in;
   SubmapLink* link = nullptr;
-  for (std::uint32_t l : links_of_[a.submap])
+  std::vector<std::uint32_t>& links_of_a = entry(a.submap).links_of;
+  for (std::uint32_t l : links_of_a)
     if (links_[l].b == b.submap) link = &links_[l];
   if (link == nullptr) {
     const auto index = static_cast<std::uint32_t>(links_.size());
     links_.push_back({a.submap, b.submap, {}});
-    links_of_[a.submap].push_back(index);
-    links_of_[b.submap].push_back(index);
+    links_of_a.push_back(index);
+    entry(b.submap).links_of.push_back(index);
     link = &links_.back();
   }
   // Submaps hold at most Submap::kMaxVertices vertices, so 16-bit indices suffice.
@@ -154,14 +161,21 @@ void Topology::addCrossEdge(const VertexRef& a_in, const VertexRef& b_in) {
 std::shared_ptr<const Submap> Topology::submap(int id) const { return submapRef(id); }
 
 const std::shared_ptr<Submap>& Topology::submapRef(int id) const {
-  if (id < 0 || id >= static_cast<int>(submaps_.size()))
-    throw Error("Topology: no submap " + std::to_string(id) + " (" + std::to_string(submaps_.size()) + " submaps)");
-  return submaps_[id];
+  if (id < 0 || id >= static_cast<int>(slot_.size()))
+    throw Error("Topology: no submap " + std::to_string(id) + " (" + std::to_string(slot_.size()) + " submaps)");
+  return slot_[id] == kRetiredSlot ? retired_submap_ : entries_[slot_[id]].submap;
+}
+
+Topology::Entry& Topology::entry(int id) {
+  submapRef(id);
+  if (slot_[id] == kRetiredSlot) throw Error("Topology: submap " + std::to_string(id) + " is retired");
+  return entries_[slot_[id]];
 }
 
 const std::vector<std::uint32_t>& Topology::linksOf(int id) const {
+  static const std::vector<std::uint32_t> kNone;
   submap(id);
-  return links_of_[id];
+  return isRetired(id) ? kNone : entries_[slot_[id]].links_of;
 }
 
 std::size_t Topology::crossEdgeCount() const {
@@ -172,7 +186,8 @@ std::size_t Topology::crossEdgeCount() const {
 
 std::vector<int> Topology::neighbours(int id) const {
   submap(id);
-  std::vector<int> out = adjacency_[id];
+  if (isRetired(id)) return {};
+  std::vector<int> out = entries_[slot_[id]].adjacency;
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -182,12 +197,13 @@ std::vector<int> Topology::within(int id, int hops, std::vector<int>* hop_counts
   std::vector<int> out{id};
   if (hop_counts != nullptr) hop_counts->assign(1, 0);
   std::vector<int> frontier{id};
-  std::vector<bool> seen(submaps_.size(), false);
+  if (isRetired(id)) return out;  // it has no edges; none of the others is joined to a retired one
+  std::vector<bool> seen(slot_.size(), false);
   seen[id] = true;
   for (int h = 0; h < hops && !frontier.empty(); ++h) {
     std::vector<int> next;
     for (int s : frontier)
-      for (int n : adjacency_[s])
+      for (int n : entries_[slot_[s]].adjacency)
         if (!seen[n]) {
           seen[n] = true;
           next.push_back(n);
@@ -208,7 +224,7 @@ Pose2 Topology::anchorInOdometry(int id) const {
 Pose2 Topology::odometryFromGraph() const {
   const int c = currentId();
   if (c < 0) throw Error("Topology: no submap yet");
-  return submaps_[c]->anchorOdometry() * graph_.anchor(c).inverse();
+  return entries_[slot_[c]].submap->anchorOdometry() * graph_.anchor(c).inverse();
 }
 
 Vec2 Topology::positionInOdometry(int id, std::uint32_t index) const {
@@ -244,22 +260,19 @@ void Topology::addLoop(const LoopRecord& record, const Pose2& T_from_current, co
 }
 
 void Topology::retire(int id) {
-  const Submap& old = *submapRef(id);
+  const std::size_t vertex_count = submapRef(id)->vertexCount();
   if (id == currentId()) throw Error("Topology: the current submap " + std::to_string(id) + " cannot be retired");
-  if (retired_[id]) return;
-  frozen_vertex_count_ -= old.vertexCount();
+  if (isRetired(id)) return;
+  Entry& old = entry(id);
+  frozen_vertex_count_ -= vertex_count;
   if (!retired_submap_) {
-    retired_submap_ =
-        std::make_shared<Submap>(-1, Pose2(), old.cellsPerInterval(), old.resolution(), old.originBin(), 0);
+    const Submap& s = *old.submap;
+    retired_submap_ = std::make_shared<Submap>(-1, Pose2(), s.cellsPerInterval(), s.resolution(), s.originBin(), 0);
     retired_submap_->finish();
   }
-  submaps_[id] = retired_submap_;  // holders of the old one keep theirs until they let it go
-  std::vector<bool>().swap(cleared_[id]);
-  retired_[id] = true;
-  ++retired_count_;
   // Its links go; the others keep their order, and every index into links() after one removed moves down
   // (ComponentGraph::retire drops the same entries from its per-link progress).
-  if (!links_of_[id].empty()) {
+  if (!old.links_of.empty()) {
     std::vector<std::uint32_t> new_index(links_.size());
     std::uint32_t kept = 0;
     for (std::uint32_t l = 0; l < links_.size(); ++l) {
@@ -270,14 +283,23 @@ void Topology::retire(int id) {
       ++kept;
     }
     links_.resize(kept);
-    for (auto& list : links_of_) {
+    for (Entry& e : entries_) {
       std::size_t n = 0;
-      for (std::uint32_t l : list)
-        if (new_index[l] != kNoLink) list[n++] = new_index[l];
-      list.resize(n);
+      for (std::uint32_t l : e.links_of)
+        if (new_index[l] != kNoLink) e.links_of[n++] = new_index[l];
+      e.links_of.resize(n);
     }
   }
-  std::vector<std::uint32_t>().swap(links_of_[id]);
+  // Its topology edges go, and its neighbours are joined where they fell apart (below): connectivity among the
+  // others is what it was.
+  const std::vector<int> around = std::move(old.adjacency);
+  edges_.erase(
+      std::remove_if(edges_.begin(), edges_.end(), [&](const SubmapEdge& e) { return e.a == id || e.b == id; }),
+      edges_.end());
+  for (int n : around) {
+    std::vector<int>& adjacency = entry(n).adjacency;
+    adjacency.erase(std::find(adjacency.begin(), adjacency.end(), id));
+  }
   pending_.erase(
       std::remove_if(pending_.begin(), pending_.end(), [&](const PendingEdge& e) { return e.frozen.submap == id; }),
       pending_.end());
@@ -285,33 +307,68 @@ void Topology::retire(int id) {
       std::remove_if(loops_.begin(), loops_.end(), [&](const LoopRecord& l) { return l.from == id || l.to == id; }),
       loops_.end());
   graph_.removeAnchor(id);
+  // Its entry is freed for the next submap; holders of its submap keep theirs until they let it go.
+  free_entries_.push_back(slot_[id]);
+  entries_[slot_[id]] = Entry();
+  slot_[id] = kRetiredSlot;
+  ++retired_count_;
+  // Each that no longer reaches the newest of them (the likeliest to stay: a later pass over the place) is joined
+  // to it. Only where needed: joining all of them (to each other, or to the newest) fills the graph in over the
+  // laps (in the soak: half of all pairs, or hubs of 50 neighbours), and hops = 1 then merges what the hubs took in.
+  if (around.empty()) return;
+  const int hub = *std::max_element(around.begin(), around.end());
+  for (int n : around)
+    if (n != hub && !reaches(n, hub)) addSubmapEdge(n, hub, SubmapEdgeKind::Bridged);
+}
+
+bool Topology::reaches(int from, int to) const {
+  std::vector<bool> seen(slot_.size(), false);
+  std::vector<int> open{from};
+  seen[from] = true;
+  while (!open.empty()) {
+    const int s = open.back();
+    open.pop_back();
+    if (s == to) return true;
+    for (int n : entries_[slot_[s]].adjacency)
+      if (!seen[n]) {
+        seen[n] = true;
+        open.push_back(n);
+      }
+  }
+  return false;
 }
 
 PoseGraph::Summary Topology::correct() { return graph_.optimize(); }
 
 bool Topology::isFrontier(int id, std::uint32_t index) const {
   const Submap& s = *submapRef(id);  // called per vertex: no shared_ptr copy
-  return s.isFrontier(index) && !(index < cleared_[id].size() && cleared_[id][index]);
+  if (index >= s.vertexCount() || !s.isFrontier(index)) return false;  // (a retired id's submap has no vertex)
+  const std::vector<bool>& cleared = entries_[slot_[id]].cleared;
+  return !(index < cleared.size() && cleared[index]);
 }
 
 void Topology::clearFrontier(int id, std::uint32_t index) {
   const auto s = submap(id);
-  if (index >= s->vertexCount()) return;
-  cleared_[id].resize(s->vertexCount(), false);
-  cleared_[id][index] = true;
+  if (index >= s->vertexCount()) return;  // (every index of a retired id)
+  std::vector<bool>& cleared = entry(id).cleared;
+  cleared.resize(s->vertexCount(), false);
+  cleared[index] = true;
 }
 
 std::size_t Topology::frontierCount() const {
   std::size_t n = 0;
-  for (const auto& s : submaps_)
-    for (std::uint32_t i = 0; i < s->vertexCount(); ++i) n += isFrontier(s->id(), i);
+  for (int id = 0; id < static_cast<int>(slot_.size()); ++id) {
+    if (isRetired(id)) continue;
+    const Submap& s = *entries_[slot_[id]].submap;
+    for (std::uint32_t i = 0; i < s.vertexCount(); ++i) n += isFrontier(id, i);
+  }
   return n;
 }
 
 std::size_t Topology::submapBytes() const {
-  std::size_t bytes = submaps_.capacity() * sizeof(std::shared_ptr<Submap>) + links_.capacity() * sizeof(SubmapLink);
-  for (const auto& s : submaps_)
-    if (s != retired_submap_) bytes += s->memoryBytes();
+  std::size_t bytes = links_.capacity() * sizeof(SubmapLink);
+  for (const Entry& e : entries_)
+    if (e.submap) bytes += e.submap->memoryBytes();
   if (retired_submap_) bytes += retired_submap_->memoryBytes();
   for (const SubmapLink& l : links_) bytes += l.pairs.capacity() * sizeof(l.pairs[0]);
   return bytes;
@@ -320,11 +377,12 @@ std::size_t Topology::submapBytes() const {
 std::size_t Topology::memoryBytes() const {
   // The stored roadmap (submaps and links), then the rest.
   std::size_t bytes = submapBytes() + sizeof(*this) - sizeof(graph_) + graph_.memoryBytes() +
-                      edges_.capacity() * sizeof(SubmapEdge) + loops_.capacity() * sizeof(LoopRecord);
-  for (const auto& a : adjacency_) bytes += sizeof(a) + a.capacity() * sizeof(int);
-  for (const auto& l : links_of_) bytes += sizeof(l) + l.capacity() * sizeof(std::uint32_t);
-  for (const auto& c : cleared_) bytes += sizeof(c) + c.capacity() / 8;
-  bytes += retired_.capacity() / 8;
+                      slot_.capacity() * sizeof(std::uint32_t) + entries_.capacity() * sizeof(Entry) +
+                      free_entries_.capacity() * sizeof(std::uint32_t) + edges_.capacity() * sizeof(SubmapEdge) +
+                      loops_.capacity() * sizeof(LoopRecord);
+  for (const Entry& e : entries_)
+    bytes +=
+        e.adjacency.capacity() * sizeof(int) + e.links_of.capacity() * sizeof(std::uint32_t) + e.cleared.capacity() / 8;
   bytes += pending_.capacity() * sizeof(PendingEdge) + frozen_now_.capacity() * sizeof(frozen_now_[0]);
   for (const LoopRecord& l : loops_) bytes += l.reason.capacity();
   return bytes;

@@ -26,8 +26,9 @@ struct VertexRef {
 };
 
 // Sequential: consecutive submaps; Loop: a validated loop; Adjacent: other submaps that roadmap edges join
-// (a vertex frozen into one while its neighbour, still live, later froze into another).
-enum class SubmapEdgeKind : std::uint8_t { Sequential = 0, Loop = 1, Adjacent = 2 };
+// (a vertex frozen into one while its neighbour, still live, later froze into another); Bridged: two submaps
+// whose only connection was a submap since retired (Topology::retire).
+enum class SubmapEdgeKind : std::uint8_t { Sequential = 0, Loop = 1, Adjacent = 2, Bridged = 3 };
 
 // A global edge of the topology: submaps a < b are joined.
 struct SubmapEdge {
@@ -96,8 +97,8 @@ class Topology {
   // and keeps edges to still-live vertices as pending until those freeze (or vanish: removed_uids).
   void freeze(const roadmap::RoadmapUpdate& update);
 
-  int currentId() const { return static_cast<int>(submaps_.size()) - 1; }
-  std::size_t submapCount() const { return submaps_.size(); }
+  int currentId() const { return static_cast<int>(slot_.size()) - 1; }
+  std::size_t submapCount() const { return slot_.size(); }                // every id ever started, the retired ones too
   std::size_t frozenVertexCount() const { return frozen_vertex_count_; }  // over all submaps
   std::shared_ptr<const Submap> submap(int id) const;
   const std::vector<SubmapEdge>& edges() const { return edges_; }
@@ -138,14 +139,19 @@ class Topology {
 
   // Retires a frozen submap whose place a later pass has mapped again (HiTMap::Params::retire_covered): its
   // vertices, edges, links, frontier flags and loop records are dropped (submap(id) is then one empty submap, the
-  // same for every retired id: id -1, the lattice of the others, no anchor - that is anchorInOdometry's), its anchor
-  // is held fixed in the pose graph where the last correction put it (PoseGraph::removeAnchor: its edges to anchors
-  // still solved stay, those to other retired ones go), and its topology edges stay (the hop structure: a submap
-  // left out as covered may be joined to the others through retired ones alone). Pending edges from its vertices are
-  // dropped; none are added later. Throws hitmap::Error for the current submap or an unknown id; retiring one twice
-  // does nothing.
+  // same for every retired id: id -1, the lattice of the others, no anchor - that is anchorInOdometry's), and its
+  // anchor is held fixed in the pose graph where the last correction put it (PoseGraph::removeAnchor: its edges to
+  // anchors still solved stay, those to other retired ones go). Its topology edges go too. A neighbour that then no
+  // longer reaches the newest of its neighbours is joined to that one by a Bridged edge (a submap left out as
+  // covered may be joined to the others through this one alone): every two submaps joined before, by any number of
+  // hops, stay joined; the hop counts are those of the edges left, with the Bridged ones. Pending edges from its
+  // vertices are dropped; none are added later. What stays of a retired id is its slot number and its anchor
+  // (about 30 bytes), so a robot that drives past the same places for good keeps a bounded store. Throws
+  // hitmap::Error for the current submap or an unknown id; retiring one twice does nothing.
   void retire(int id);
-  bool isRetired(int id) const { return id >= 0 && static_cast<std::size_t>(id) < retired_.size() && retired_[id]; }
+  bool isRetired(int id) const {
+    return id >= 0 && static_cast<std::size_t>(id) < slot_.size() && slot_[id] == kRetiredSlot;
+  }
   std::size_t retiredCount() const { return retired_count_; }
 
   // Frontier bookkeeping on frozen vertices: cleared flags live here, not in the immutable submaps.
@@ -159,7 +165,18 @@ class Topology {
   std::size_t submapBytes() const;
 
  private:
+  // What a submap not retired holds. Entries live in a pool: retiring a submap frees its entry for the next one.
+  struct Entry {
+    std::shared_ptr<Submap> submap;
+    std::vector<int> adjacency;           // its neighbours
+    std::vector<std::uint32_t> links_of;  // indices into links_
+    std::vector<bool> cleared;            // per vertex: frontier cleared
+  };
+  static constexpr std::uint32_t kRetiredSlot = 0xffffffffu;
+
   const std::shared_ptr<Submap>& submapRef(int id) const;  // throws for an unknown id
+  Entry& entry(int id);                  // throws for a retired id (a caller's bug: nothing is added to one)
+  bool reaches(int from, int to) const;  // by topology edges, any number of hops
   void addSubmapEdge(int a, int b, SubmapEdgeKind kind);
   void addCrossEdge(const VertexRef& a, const VertexRef& b);
   void addPending(std::uint32_t live_uid, const VertexRef& frozen);
@@ -168,16 +185,14 @@ class Topology {
   static constexpr std::uint32_t kNoLink = 0xffffffffu;
 
   Params params_;
-  std::vector<std::shared_ptr<Submap>> submaps_;
+  std::vector<std::uint32_t> slot_;  // per submap id: its entry in entries_, or kRetiredSlot
+  std::vector<Entry> entries_;
+  std::vector<std::uint32_t> free_entries_;  // entries of retired submaps, for the next ones
   std::vector<SubmapEdge> edges_;
-  std::vector<std::vector<int>> adjacency_;  // per submap, its neighbours
   std::vector<SubmapLink> links_;
-  std::vector<std::vector<std::uint32_t>> links_of_;  // per submap
   std::vector<PendingEdge> pending_;  // sorted by live_uid
   std::vector<LoopRecord> loops_;
   std::size_t loops_accepted_ = 0, loops_rejected_ = 0;
-  std::vector<std::vector<bool>> cleared_;  // per submap, per vertex: frontier cleared
-  std::vector<bool> retired_;               // per submap
   std::shared_ptr<Submap> retired_submap_;  // the empty submap every retired id hands out
   std::size_t retired_count_ = 0;
   PoseGraph graph_;

@@ -429,8 +429,10 @@ TEST(PlannerDataExport, DerivedTagsSurviveCloneAndNameTheirKind) {
     EXPECT_STREQ(c2->kindName(), name);
     expectContains(errorOf([&] { c2->submapKind(); }), {"HiTMapEdge", name, "no SubmapEdgeKind"});
   }
-  const std::vector<std::pair<SubmapEdgeKind, const char*>> topo = {
-      {SubmapEdgeKind::Sequential, "sequential"}, {SubmapEdgeKind::Loop, "loop"}, {SubmapEdgeKind::Adjacent, "adjacent"}};
+  const std::vector<std::pair<SubmapEdgeKind, const char*>> topo = {{SubmapEdgeKind::Sequential, "sequential"},
+                                                                    {SubmapEdgeKind::Loop, "loop"},
+                                                                    {SubmapEdgeKind::Adjacent, "adjacent"},
+                                                                    {SubmapEdgeKind::Bridged, "bridged"}};
   for (const auto& [kind, name] : topo) {
     const HiTMapEdge e(kind, 5.5);
     std::unique_ptr<ob::PlannerDataEdge> ec(e.clone());

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <map>
 #include <set>
 #include <string>
 #include <utility>
@@ -475,7 +476,7 @@ TEST(LocalArea, SkipCoveredLeavesOutTheFirstPassWhereALaterOneCoversItAndKeepsTh
   }
 }
 
-TEST(Topology, RetiringTheCoveredFirstPassDropsItsRoadmapKeepsItsAnchorsAndLeavesTheGraphAsIfBuiltWithoutIt) {
+TEST(Topology, RetiringTheCoveredFirstPassDropsItsRoadmapAndEdgesKeepsItsAnchorsAndLeavesTheGraphAsIfBuiltWithoutIt) {
   Topology::Params every_1_5_m;
   every_1_5_m.submap_interval_m = 1.5;
   Scene s{{}, Roadmap{Roadmap::Params{0.3}}, Topology{every_1_5_m}};
@@ -504,12 +505,21 @@ TEST(Topology, RetiringTheCoveredFirstPassDropsItsRoadmapKeepsItsAnchorsAndLeave
   };
   const double far = farEnd(area);
   ASSERT_GT(far, 10.0);
+  // Every submap's anchor, and the hop count from every submap to every other it reaches.
+  const auto hopsFrom = [&](int id) {
+    std::vector<int> hop;
+    const std::vector<int> order = t.within(id, 1000, &hop);
+    std::map<int, int> out;
+    for (std::size_t k = 0; k < order.size(); ++k) out[order[k]] = hop[k];
+    return out;
+  };
   std::vector<Pose2> anchors;
-  std::vector<std::vector<int>> neighbours;
+  std::vector<std::map<int, int>> hops_before;
   for (int id = 0; id < static_cast<int>(t.submapCount()); ++id) {
     anchors.push_back(t.anchorInOdometry(id));
-    neighbours.push_back(t.neighbours(id));
+    hops_before.push_back(hopsFrom(id));
   }
+  const std::size_t edges_before = t.edges().size();
   std::size_t dropped = 0;
   for (int id : left_out) dropped += t.submap(id)->vertexCount();
   const std::size_t frozen = t.frozenVertexCount(), bytes = t.memoryBytes(), graph_bytes = graph.memoryBytes();
@@ -530,11 +540,21 @@ TEST(Topology, RetiringTheCoveredFirstPassDropsItsRoadmapKeepsItsAnchorsAndLeave
   for (int id = 0; id < static_cast<int>(t.submapCount()); ++id) {
     const bool retired = std::find(left_out.begin(), left_out.end(), id) != left_out.end();
     EXPECT_EQ(t.isRetired(id), retired) << "submap " << id;
-    // Anchors and topology edges stay; a retired submap has no roadmap, no link, no pending edge, no component.
+    // Anchors stay; a retired submap has no roadmap, no topology edge, no link, no pending edge, no component.
     const Pose2 a = t.anchorInOdometry(id);
     EXPECT_TRUE(a.x == anchors[id].x && a.y == anchors[id].y && a.yaw == anchors[id].yaw) << "submap " << id;
-    EXPECT_EQ(t.neighbours(id), neighbours[id]) << "submap " << id;
-    if (!retired) continue;
+    if (!retired) {
+      // The others reach each other as before (where only retired ones joined them, through a Bridged edge).
+      const std::map<int, int> after = hopsFrom(id);
+      for (const auto& reached : hops_before[id]) {
+        if (t.isRetired(reached.first)) continue;
+        EXPECT_EQ(after.count(reached.first), 1u) << "submap " << id << " lost submap " << reached.first;
+      }
+      for (const auto& reached : after) EXPECT_FALSE(t.isRetired(reached.first)) << reached.first << " from " << id;
+      continue;
+    }
+    EXPECT_TRUE(t.neighbours(id).empty()) << "submap " << id;
+    EXPECT_EQ(t.within(id, 1000), std::vector<int>{id});
     EXPECT_EQ(t.submap(id)->vertexCount(), 0u);
     EXPECT_EQ(t.submap(id), t.submap(left_out.front())) << "one empty submap for every retired id";
     EXPECT_EQ(t.submap(id)->cellsPerInterval(), t.submap(t.currentId())->cellsPerInterval());
@@ -542,6 +562,15 @@ TEST(Topology, RetiringTheCoveredFirstPassDropsItsRoadmapKeepsItsAnchorsAndLeave
     EXPECT_EQ(graph.componentsOf(id), 0u);
     EXPECT_EQ(graph.componentOf(id, 0), -1);
   }
+  std::size_t bridged = 0;
+  for (const auto& e : t.edges()) {
+    EXPECT_FALSE(t.isRetired(e.a) || t.isRetired(e.b)) << e.a << "-" << e.b;
+    const std::vector<int> n = t.neighbours(e.a);
+    EXPECT_TRUE(std::binary_search(n.begin(), n.end(), e.b)) << e.a << "-" << e.b;
+    bridged += e.kind == hitmap::topology::SubmapEdgeKind::Bridged;
+  }
+  EXPECT_GT(bridged, 0u);
+  EXPECT_LT(t.edges().size(), edges_before);
   // Their links are gone; the others' indices moved down with them.
   EXPECT_LT(t.links().size(), links);
   for (const auto& link : t.links())
@@ -631,4 +660,48 @@ TEST(LoopValidator, AcceptsARevisitAndRejectsACandidateBehindAWallNamingWhy) {
   EXPECT_FALSE(away.accepted);
   EXPECT_NE(away.reason.find("inside the local map"), std::string::npos) << away.reason;
   EXPECT_THROW(LoopValidator(LoopValidator::Params{0, 0.0, 0.0}), hitmap::Error);
+}
+
+TEST(Topology, ARetiredSubmapKeepsOnlyItsSlotAndAnchorSoPassesOverTheSamePlaceKeepTheStoreBounded) {
+  // Twelve passes along one strip, east and west in turn, each retiring what the local area finds covered for good,
+  // as HiTMap does: the store after the last pass holds about what it held after the third, but the retired ids' slot
+  // and anchor (28 bytes each, vectors doubling: at most 2 x 28 per id).
+  Topology::Params every_1_5_m;
+  every_1_5_m.submap_interval_m = 1.5;
+  Scene s{{}, Roadmap{Roadmap::Params{0.3}}, Topology{every_1_5_m}};
+  Topology& t = s.topology;
+  ComponentGraph graph;
+  LocalArea::Params all{1000, false, true, false, 0};
+  all.skip_covered_after_m = 0.0;
+  LocalArea area(all);
+  const auto open = [](int, int) { return CellClass::Traversable; };
+  std::uint32_t frame = 1;
+  t.advance(Pose2(), frame, kK, kRes);
+  std::vector<std::size_t> bytes, ids, retired, edges;
+  for (int pass = 0; pass < 12; ++pass) {
+    for (int k = 0; k <= 40; ++k) {
+      const int step = pass % 2 == 0 ? k : 40 - k;
+      const Vec2i origin(-25 + 3 * step, -25);
+      s.map = hitmap::test::makeMap(50, kRes, origin, open);
+      ++frame;
+      t.advance(Pose2((origin.x() + 25) * kRes, 0.0, 0.0), frame, kK, kRes);
+      t.freeze(s.roadmap.update(s.map, nullptr, frame, t.currentId()));
+      graph.update(t);
+      area.build(t, s.roadmap, &s.map);
+      for (int id : area.submapsCoveredForGood()) {
+        t.retire(id);
+        graph.retire(id);
+      }
+    }
+    bytes.push_back(t.memoryBytes());
+    ids.push_back(t.submapCount());
+    retired.push_back(t.retiredCount());
+    edges.push_back(t.edges().size());
+  }
+  for (std::size_t p = 0; p < bytes.size(); ++p)
+    std::cout << "pass " << p + 1 << ": " << ids[p] << " submaps, " << retired[p] << " retired, " << edges[p]
+              << " edges, " << bytes[p] << " bytes\n";
+  ASSERT_GT(retired.back() - retired[2], 6u * (ids.back() - ids[2]) / 10) << "most of the later passes retire";
+  EXPECT_LE(bytes.back(), bytes[2] + 2 * 28 * (ids.back() - ids[2]));
+  EXPECT_LE(edges.back(), edges[2] + 2);
 }
