@@ -32,6 +32,8 @@ RunConfig runProfile(const std::string& name) {
     throw Error("--profile '" + name + "' is not a profile (expected sim or real)");
   }
   m.mapper.inflation.robot_radius_m = c.episode.robot.radius_m + 0.5 * m.mapper.elevation.resolution_m + 0.02;
+  // The inflation is over cell centres; the controller's square tests take the robot's disc.
+  c.agent.controller.body_radius_m = c.episode.robot.radius_m;
   c.episode.max_frames = 1500;
   return c;
 }
@@ -55,6 +57,10 @@ RunConfigBinding::RunConfigBinding(io::ParamTable& t, RunConfig& c) : sensor_(c.
   HITMAP_PARAM(t, ctl, pc, cautious, "false: the strict mask everywhere (no cut at unknown space)");
   HITMAP_PARAM(t, ctl, pc, leave_hidden_margin, "a robot inside the hidden cells' margin may leave it");
   HITMAP_PARAM(t, ctl, pc, keep_disc_off_unknown, "the arc may not bring the disc over Unknown cells it is not over");
+  HITMAP_PARAM(t, ctl, pc, body_radius_m,
+               "the robot's disc for the square tests (keep_disc_off_unknown, keep_body_off_obstacles)");
+  HITMAP_PARAM(t, ctl, pc, keep_body_off_obstacles,
+               "the arc keeps the body off the obstacle cells' squares, not only the centre off the mask");
   HITMAP_PARAM(t, ctl, c.agent, look_around_rps, "turn rate when the planner has no plan (NavigationAgent)");
   HITMAP_PARAM(t, ctl, c.agent, goal_follows_corrections,
                "the goal moves with submap 0's anchor when loop corrections move it (NavigationAgent)");

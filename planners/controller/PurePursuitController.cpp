@@ -13,6 +13,11 @@ namespace hitmap::planners {
 
 namespace {
 
+// Squared distance from p to the square of side `side` centred at c.
+double squaredDistanceToSquare(const Vec2& p, const Vec2& c, double side) {
+  return ((p - c).cwiseAbs() - Vec2(0.5 * side, 0.5 * side)).cwiseMax(0.0).squaredNorm();
+}
+
 void requirePositive(double v, const char* key) {
   if (!(v > 0.0) || !std::isfinite(v)) {
     std::ostringstream s;
@@ -48,6 +53,7 @@ PurePursuitController::PurePursuitController(const Params& p) : params_(p) {
   requireNonNegative(p.blocked_turn_rps, "blocked_turn_rps");
   requireNonNegative(p.near_radius_m, "near_radius_m");
   requireNonNegative(p.start_free_radius_m, "start_free_radius_m");
+  requireNonNegative(p.body_radius_m, "body_radius_m");
 }
 
 bool PurePursuitController::arcIsFree(const Pose2& T_O_B, double v, double w, double duration_s,
@@ -60,19 +66,41 @@ bool PurePursuitController::arcIsFree(const Pose2& T_O_B, double v, double w, do
   // arc must end out of that margin (so that it leads away from the hidden cell, not in). Otherwise every point is
   // judged.
   const Vec2 start = T_O_B.translation();
-  const bool escaping_obstacles = !map.isFree(start, map::FreeMask::Strict);
+  const double body = params_.keep_body_off_obstacles ? params_.body_radius_m : 0.0;
+  const bool escaping_obstacles =
+      !map.isFree(start, map::FreeMask::Strict) || (body > 0.0 && discOverlapsObstacle(map, start, body));
   const bool escaping_hidden = params_.leave_hidden_margin && !map.isFree(start, map::FreeMask::Cautious);
   for (int i = 1; i <= steps; ++i) {
     const Vec2 p = driveArc(T_O_B, v, w, duration_s * i / steps).translation();
-    if (params_.keep_disc_off_unknown && sweepsUnknown(map, start, p)) return false;
+    if (params_.keep_disc_off_unknown && sweepsUnknown(map, start, p, params_.body_radius_m)) return false;
     const double from_start = (p - start).norm();
     const bool leaving = from_start <= params_.start_free_radius_m;
     if (escaping_obstacles && leaving) continue;
     const bool near =
         !params_.cautious || from_start <= params_.near_radius_m || (escaping_hidden && leaving && i < steps);
     if (!map.isFree(p, near ? map::FreeMask::Strict : map::FreeMask::Cautious)) return false;
+    if (body > 0.0 && discOverlapsObstacle(map, p, body)) return false;
   }
   return true;
+}
+
+bool PurePursuitController::discOverlapsObstacle(const map::OccupancyGrid& map, const Vec2& p_O, double radius_m) {
+  const map::WindowGrid& g = map.grid;
+  const double res = g.resolution_m, r2 = radius_m * radius_m;
+  // The cells whose squares the disc's bounding box meets (clamped before the cast: p_O may lie far off).
+  const auto cell = [&](double at_cells) {
+    return static_cast<int>(std::clamp(std::floor(at_cells), -1.0, static_cast<double>(g.size)));
+  };
+  const Vec2 at = (p_O - g.origin_O) / res;
+  const double reach = radius_m / res;
+  const int x0 = std::max(0, cell(at.x() - reach)), x1 = std::min(g.size - 1, cell(at.x() + reach));
+  const int y0 = std::max(0, cell(at.y() - reach)), y1 = std::min(g.size - 1, cell(at.y() + reach));
+  for (int iy = y0; iy <= y1; ++iy)
+    for (int ix = x0; ix <= x1; ++ix) {
+      if (map.classes[g.index(ix, iy)] != map::CellClass::NonTraversable) continue;
+      if (squaredDistanceToSquare(p_O, g.cellCenter(ix, iy), res) < r2) return true;
+    }
+  return false;
 }
 
 namespace {
@@ -95,17 +123,22 @@ bool isUnknownHole(const map::OccupancyGrid& map, int ix, int iy) {
 
 }  // namespace
 
-bool PurePursuitController::sweepsUnknown(const map::OccupancyGrid& map, const Vec2& from_O, const Vec2& p_O) {
+bool PurePursuitController::sweepsUnknown(const map::OccupancyGrid& map, const Vec2& from_O, const Vec2& p_O,
+                                          double body_radius_m) {
   const map::WindowGrid& g = map.grid;
-  const double r = map.robot_radius_m, r2 = r * r;
+  const double r = map.robot_radius_m, r2 = r * r, b2 = body_radius_m * body_radius_m;
   int cx = 0, cy = 0;
   if (!g.cellOf(p_O, cx, cy)) return true;
-  const int reach = static_cast<int>(std::ceil(r / g.resolution_m));
+  // Under the disc at q: the cell's centre within r of q, or (a body radius given) its square within that radius.
+  const auto covers = [&](const Vec2& q, const Vec2& c) {
+    return (c - q).squaredNorm() <= r2 || (body_radius_m > 0.0 && squaredDistanceToSquare(q, c, g.resolution_m) < b2);
+  };
+  const int reach = static_cast<int>(std::ceil(std::max(r, body_radius_m + 0.5 * g.resolution_m) / g.resolution_m));
   for (int iy = std::max(0, cy - reach); iy <= std::min(g.size - 1, cy + reach); ++iy)
     for (int ix = std::max(0, cx - reach); ix <= std::min(g.size - 1, cx + reach); ++ix) {
       if (map.classes[g.index(ix, iy)] != map::CellClass::Unknown) continue;
       const Vec2 c = g.cellCenter(ix, iy);
-      if ((c - p_O).squaredNorm() <= r2 && (c - from_O).squaredNorm() > r2 && !isUnknownHole(map, ix, iy)) return true;
+      if (covers(p_O, c) && !covers(from_O, c) && !isUnknownHole(map, ix, iy)) return true;
     }
   return false;
 }

@@ -34,9 +34,11 @@ namespace hitmap::planners {
 // nearest of those points at blocked_turn_rps (slowly: a disc turning in place cannot collide; the sensor looks
 // around, and a heading between the near and the far point may free an arc) and the status says Blocked, for the
 // planner to re-plan.
-// When the robot's own cell is not strictly free (it stopped inside the inflated margin of an obstacle), the
-// arc's first start_free_radius_m are not checked, so that it can move out instead of being stranded; on free
-// space every point is checked.
+// With keep_body_off_obstacles every judged point must also keep the robot's disc off the obstacle cells' squares
+// (the mask alone misses a corner, Params::body_radius_m).
+// When the robot's own cell is not strictly free, or its disc overlaps an obstacle cell (it stopped inside the
+// inflated margin of an obstacle, or the map changed around it), the arc's first start_free_radius_m are not
+// checked, so that it can move out instead of being stranded; on free space every point is checked.
 //
 // Two rules for unseen space, off by default (each changes trajectories, and with them on 4 of the 176
 // conformance runs fail, README section Navigation):
@@ -70,6 +72,16 @@ class PurePursuitController {
     bool leave_hidden_margin = false;
     // true: the disc along the arc covers no Unknown cell it does not cover where the robot stands (class comment).
     bool keep_disc_off_unknown = false;
+    // The robot's body, a disc, for the two square tests (0: none; `hitmap navigate` sets the robot's radius). The
+    // masks test cell centres: a cell diagonal to an obstacle cell's corner passes (on 0.1 m cells with 0.27 m,
+    // centres 0.283 m apart) where a 0.2 m disc still reaches 0.06 m into the obstacle's square (the bug trap's door
+    // jamb). With body_radius_m > 0, keep_disc_off_unknown also counts an Unknown cell whose square the body
+    // overlaps, and:
+    double body_radius_m = 0.0;
+    // true: wherever the arc is judged, the body also overlaps no NonTraversable cell's square. Off by default: the
+    // planners' paths are planned on the centre masks, and a controller that refuses what they plan ends in
+    // deadlocks at door jambs (a rooms episode `stuck`, StallRuleTest's).
+    bool keep_body_off_obstacles = false;
   };
 
   enum class Status { Following, Reached, Blocked, NoPath };
@@ -93,9 +105,15 @@ class PurePursuitController {
   // class comment for a start inside the inflated margin).
   bool arcIsFree(const Pose2& T_O_B, double v_mps, double w_rps, double duration_s, const map::OccupancyGrid& map) const;
 
-  // True when the disc of map.robot_radius_m (cell centres) at p_O covers an Unknown cell that the disc at from_O
-  // does not cover, or p_O lies outside the window.
-  static bool sweepsUnknown(const map::OccupancyGrid& map, const Vec2& from_O, const Vec2& p_O);
+  // True when the disc at p_O covers an Unknown cell that the disc at from_O does not cover (holes excepted, class
+  // comment), or p_O lies outside the window. Covered: the cell's centre within map.robot_radius_m, or, with
+  // body_radius_m > 0, its square nearer than body_radius_m (what the centres miss at a cell's corner).
+  static bool sweepsUnknown(const map::OccupancyGrid& map, const Vec2& from_O, const Vec2& p_O,
+                            double body_radius_m = 0.0);
+
+  // True when the disc of radius_m at p_O comes nearer than radius_m to the square of a NonTraversable cell of the
+  // window (cells off the window are not looked at).
+  static bool discOverlapsObstacle(const map::OccupancyGrid& map, const Vec2& p_O, double radius_m);
 
   // The path from its start up to where it first enters a cell, inside the window and farther than near_radius_m
   // from `robot`, that is not cautious-free (the last point kept lies on a cautious-free cell); the whole path when

@@ -179,6 +179,62 @@ TEST(PurePursuitController, SweepsUnknownCountsTheUnknownCellsTheDiscWouldNewlyC
   EXPECT_TRUE(C::sweepsUnknown(map, {0.80, 0.15}, {0.90, 0.15}));    // but (1.15, 0.15) is new
   EXPECT_FALSE(C::sweepsUnknown(map, {-1.5, 0.05}, {-0.95, 0.05}));  // a lone gap does not stop the robot
   EXPECT_TRUE(C::sweepsUnknown(map, {4.0, 0.0}, {4.6, 0.0}));        // off the window
+  // Diagonally off the block's corner cell (1.0-1.1, 0.0-0.1), 0.2703 m from its centre: the centres miss it, but a
+  // 0.2 m body there reaches 0.1996 m from the corner (1.0, 0.0), into the cell's square.
+  const Vec2 corner_near(1.05 - 0.2703 / std::sqrt(2.0), 0.05 - 0.2703 / std::sqrt(2.0));
+  EXPECT_FALSE(C::sweepsUnknown(map, {0.5, -0.5}, corner_near));
+  EXPECT_TRUE(C::sweepsUnknown(map, {0.5, -0.5}, corner_near, 0.2));
+  EXPECT_FALSE(C::sweepsUnknown(map, {0.5, -0.5}, corner_near - Vec2(0.01, 0.01), 0.2));
+}
+
+TEST(PurePursuitController, DiscOverlapsObstacleMeasuresToTheCellSquaresNotTheirCentres) {
+  // One NonTraversable cell, x 1.0-1.1, y 0.0-0.1 (its corner nearest the origin: (1.0, 0.0)), inflated by 0.27 m
+  // over cell centres as `hitmap navigate` does for its 0.2 m robot.
+  const auto map = hitmap::test::makeMap(
+      70, kRes, Vec2i(-25, -25),
+      [](int gx, int gy) { return gx == 10 && gy == 0 ? CellClass::NonTraversable : CellClass::Traversable; }, 0.27);
+  using C = PurePursuitController;
+  EXPECT_FALSE(C::discOverlapsObstacle(map, {0.79, 0.05}, 0.2));  // 0.21 m from its west face
+  EXPECT_TRUE(C::discOverlapsObstacle(map, {0.81, 0.05}, 0.2));   // 0.19 m
+  // The cell diagonal to it two cells off, x 0.8-0.9, y -0.2..-0.1: its centre is 0.283 m from the obstacle's, so
+  // the mask calls it free, yet a disc at its corner (0.9, -0.1) comes 0.141 m from the obstacle's corner.
+  EXPECT_TRUE(map.isFree({0.9 - 1e-6, -0.1 - 1e-6}));
+  EXPECT_TRUE(C::discOverlapsObstacle(map, {0.9 - 1e-6, -0.1 - 1e-6}, 0.2));
+  EXPECT_FALSE(C::discOverlapsObstacle(map, {0.85, -0.15}, 0.2));  // its centre: 0.212 m from the corner
+  EXPECT_FALSE(C::discOverlapsObstacle(map, {9.0, 9.0}, 0.2));     // far off the window: nothing there
+}
+
+TEST(PurePursuitController, KeepingTheBodyOffObstaclesRefusesTheArcThatCutsACornerTheMaskLetsThrough) {
+  // The same cell. Driving north along x = 0.89 from y -0.6 to -0.11, the centre stays on cells the mask calls free
+  // (column 0.8-0.9 up to the diagonal cell, y -0.2..-0.1), but the 0.2 m disc comes 0.156 m from the obstacle's
+  // corner at the end: a collision if the obstacle fills its cell. Along x = 0.7 the disc keeps 0.3 m off it.
+  const auto map = hitmap::test::makeMap(
+      70, kRes, Vec2i(-25, -25),
+      [](int gx, int gy) { return gx == 10 && gy == 0 ? CellClass::NonTraversable : CellClass::Traversable; }, 0.27);
+  PurePursuitController::Params p;
+  const PurePursuitController mask_only(p);
+  p.body_radius_m = 0.2;  // alone: the square test for obstacles stays off
+  const PurePursuitController body_known(p);
+  p.keep_body_off_obstacles = true;
+  const PurePursuitController with_body(p);
+  const double v = 0.1, t = 4.9;  // 0.49 m
+  const Pose2 east(0.89, -0.6, M_PI / 2.0), west(0.7, -0.6, M_PI / 2.0);
+  EXPECT_TRUE(mask_only.arcIsFree(east, v, 0.0, t, map));
+  EXPECT_TRUE(body_known.arcIsFree(east, v, 0.0, t, map));
+  EXPECT_FALSE(with_body.arcIsFree(east, v, 0.0, t, map));
+  EXPECT_TRUE(with_body.arcIsFree(east, v, 0.0, 3.0, map));  // to y -0.3: 0.316 m from the corner
+  EXPECT_TRUE(with_body.arcIsFree(west, v, 0.0, t, map));
+  // A robot whose disc already overlaps it (the map changed round it) may move out: its first start_free_radius_m
+  // are not judged.
+  const Pose2 stranded(0.86, -0.1, -M_PI / 2.0);
+  ASSERT_TRUE(PurePursuitController::discOverlapsObstacle(map, stranded.translation(), 0.2));
+  EXPECT_TRUE(with_body.arcIsFree(stranded, v, 0.0, 3.0, map));
+  EXPECT_THROW(PurePursuitController([] {
+                 PurePursuitController::Params bad;
+                 bad.body_radius_m = -0.1;
+                 return bad;
+               }()),
+               hitmap::Error);
 }
 
 TEST(PurePursuitController, KeepsItsDiscOffAnUnseenDoorJamb) {
