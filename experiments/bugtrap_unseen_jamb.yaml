@@ -1,6 +1,6 @@
 # The unseen door jamb (stop 21): HiTMap with the three-term utility (known_walls, W_d 1) over W_l, W_r and
 # min_frontier_distance_m in the bug trap, the controller's rules for unseen space (keep_disc_off_unknown and
-# leave_hidden_margin) off (the default) and on.
+# leave_hidden_margin, with the square test of controller.body_radius_m since stop 22) off (the default) and on.
 # Collisions: the robot turning into the goal box's door clips its east jamb, a wall end it never had in view
 # (Unknown and not looked over, so the cautious mask lets the disc over it). 27 x 2 = 54 runs, about 30 s with
 # --jobs 2. README section "The bug trap, every planner" has the numbers.

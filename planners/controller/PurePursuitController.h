@@ -46,8 +46,9 @@ namespace hitmap::planners {
 //   it after it arrived), its first start_free_radius_m are checked against the strict mask only, the arc must
 //   end cautious-free, and the path is not cut within them. Without it such a robot's path is cut at the robot,
 //   which reports Reached there until the planner plans elsewhere.
-// - keep_disc_off_unknown: the arc may not bring the disc (map.robot_radius_m over cell centres) over an Unknown
-//   cell that it does not cover where the robot stands, gaps of at most three cells in the floor hits excepted.
+// - keep_disc_off_unknown: the arc may not bring the disc (map.robot_radius_m over cell centres, or body_radius_m
+//   over cell squares) over an Unknown cell that it does not cover where the robot stands, gaps of at most three
+//   cells in the floor hits excepted.
 //   The cautious mask ignores Unknown cells no ray looked over, and a wall end beside the camera's field of view
 //   is such a cell until seen: a robot turning into a door past it hit the jamb (bug trap, goal box door).
 //
