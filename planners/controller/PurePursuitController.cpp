@@ -133,7 +133,8 @@ bool PurePursuitController::sweepsUnknown(const map::OccupancyGrid& map, const V
   const auto covers = [&](const Vec2& q, const Vec2& c) {
     return (c - q).squaredNorm() <= r2 || (body_radius_m > 0.0 && squaredDistanceToSquare(q, c, g.resolution_m) < b2);
   };
-  const int reach = static_cast<int>(std::ceil(std::max(r, body_radius_m + 0.5 * g.resolution_m) / g.resolution_m));
+  // Every cell a disc of either radius can reach from anywhere in p_O's cell.
+  const int reach = static_cast<int>(std::ceil(std::max(r, body_radius_m) / g.resolution_m)) + 1;
   for (int iy = std::max(0, cy - reach); iy <= std::min(g.size - 1, cy + reach); ++iy)
     for (int ix = std::max(0, cx - reach); ix <= std::min(g.size - 1, cx + reach); ++ix) {
       if (map.classes[g.index(ix, iy)] != map::CellClass::Unknown) continue;
