@@ -70,14 +70,19 @@ bool PurePursuitController::arcIsFree(const Pose2& T_O_B, double v, double w, do
   const bool escaping_obstacles =
       !map.isFree(start, map::FreeMask::Strict) || (body > 0.0 && discOverlapsObstacle(map, start, body));
   const bool escaping_hidden = params_.leave_hidden_margin && !map.isFree(start, map::FreeMask::Cautious);
+  // Inside the robot's own cell the strict mask alone is judged, as cutAtUnknown does not judge that cell.
+  int start_ix = -1, start_iy = -1;
+  map.grid.cellOf(start, start_ix, start_iy);
   for (int i = 1; i <= steps; ++i) {
     const Vec2 p = driveArc(T_O_B, v, w, duration_s * i / steps).translation();
     if (params_.keep_disc_off_unknown && sweepsUnknown(map, start, p, params_.body_radius_m)) return false;
     const double from_start = (p - start).norm();
     const bool leaving = from_start <= params_.start_free_radius_m;
     if (escaping_obstacles && leaving) continue;
-    const bool near =
-        !params_.cautious || from_start <= params_.near_radius_m || (escaping_hidden && leaving && i < steps);
+    int ix = -1, iy = -1;
+    const bool in_start_cell = map.grid.cellOf(p, ix, iy) && ix == start_ix && iy == start_iy;
+    const bool near = !params_.cautious || from_start <= params_.near_radius_m || in_start_cell ||
+                      (escaping_hidden && leaving && i < steps);
     if (!map.isFree(p, near ? map::FreeMask::Strict : map::FreeMask::Cautious)) return false;
     if (body > 0.0 && discOverlapsObstacle(map, p, body)) return false;
   }
@@ -154,6 +159,10 @@ std::vector<Vec2> PurePursuitController::cutAtUnknown(const Vec2& robot, const s
   const bool escaping =
       !map.isFree(robot, params_.leave_hidden_margin ? map::FreeMask::Cautious : map::FreeMask::Strict);
   const double unjudged_m = std::max(params_.near_radius_m, escaping ? params_.start_free_radius_m : 0.0);
+  // Nor the robot's own cell: its disc covers what it covers there already (a hidden cell turned up in the margin
+  // beside a robot standing still - in the camera's blind zone it stays hidden - would cut every path at the robot).
+  int robot_ix = -1, robot_iy = -1;
+  map.grid.cellOf(robot, robot_ix, robot_iy);
   std::vector<Vec2> out{path.front()};
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     const Vec2 a = path[i], d = path[i + 1] - path[i];
@@ -162,7 +171,8 @@ std::vector<Vec2> PurePursuitController::cutAtUnknown(const Vec2& robot, const s
     for (int k = 1; k <= n; ++k) {
       const Vec2 p = a + d * (static_cast<double>(k) / n);
       int ix = 0, iy = 0;
-      const bool judged = (p - robot).norm() > unjudged_m && map.grid.cellOf(p, ix, iy);
+      const bool judged =
+          (p - robot).norm() > unjudged_m && map.grid.cellOf(p, ix, iy) && (ix != robot_ix || iy != robot_iy);
       if (judged && !map.isFree(p, map::FreeMask::Cautious)) {
         if (last_ok != out.back()) out.push_back(last_ok);
         if (cut) *cut = true;

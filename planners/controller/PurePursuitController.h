@@ -36,6 +36,9 @@ namespace hitmap::planners {
 // planner to re-plan.
 // With keep_body_off_obstacles every judged point must also keep the robot's disc off the obstacle cells' squares
 // (the mask alone misses a corner, Params::body_radius_m).
+// The robot's own cell is judged on the strict mask alone, by the arcs and by the cut: the disc covers what it
+// covers there already, and a hidden cell beside a robot standing still (in the camera's blind zone it stays hidden)
+// would otherwise cut every path at the robot.
 // When the robot's own cell is not strictly free, or its disc overlaps an obstacle cell (it stopped inside the
 // inflated margin of an obstacle, or the map changed around it), the arc's first start_free_radius_m are not
 // checked, so that it can move out instead of being stranded; on free space every point is checked.

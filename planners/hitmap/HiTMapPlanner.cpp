@@ -25,6 +25,24 @@ std::vector<Vec2> remainingPath(const std::vector<Vec2>& path, const Vec2& robot
   return rest;
 }
 
+// The segment from-to enters a cell that is not cautious-free, the cell of `from` excepted: the controller's cut
+// (PurePursuitController::cutAtUnknown) does not judge the robot's own cell either, so a robot standing in the
+// hidden cells' margin is not cut at once on every path alike.
+bool crossesHidden(const map::OccupancyGrid& occupancy, const Vec2& from, const Vec2& to) {
+  const map::WindowGrid& g = occupancy.grid;
+  int fx = -1, fy = -1;
+  g.cellOf(from, fx, fy);
+  const Vec2 d = to - from;
+  const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / (0.5 * g.resolution_m))));
+  for (int k = 1; k <= n; ++k) {
+    const Vec2 p = from + d * (static_cast<double>(k) / n);
+    int ix = 0, iy = 0;
+    if (!g.cellOf(p, ix, iy)) return true;
+    if ((ix != fx || iy != fy) && !occupancy.isFree(p, map::FreeMask::Cautious)) return true;
+  }
+  return false;
+}
+
 ObstacleMemory::Params wallParams(const HiTMapPlanner::Params& p) {
   ObstacleMemory::Params w;
   w.cell_m = p.known_walls_cell_m;
@@ -53,7 +71,9 @@ HiTMapPlanner::HiTMapPlanner(const Params& p)
   if (!(p.avoid_ahead_m >= 0.0) || !std::isfinite(p.avoid_ahead_m) || !(p.avoid_radius_m >= 0.0) ||
       !std::isfinite(p.avoid_radius_m))
     throw Error("HiTMapPlanner: avoid_ahead_m and avoid_radius_m must be finite and >= 0");
-  if (p.hold_frames < 0 || p.look_frames < 0) throw Error("HiTMapPlanner: hold_frames and look_frames must be >= 0");
+  if (p.hold_frames < 0 || p.look_frames < 0 || p.detour_frames < 0)
+    throw Error("HiTMapPlanner: hold_frames, look_frames and detour_frames must be >= 0");
+  if (!(p.detour_m > 0.0) || !std::isfinite(p.detour_m)) throw Error("HiTMapPlanner: detour_m must be finite and > 0");
   if (!(p.give_up_radius_m >= 0.0) || !std::isfinite(p.give_up_radius_m))
     throw Error("HiTMapPlanner: give_up_radius_m must be finite and >= 0");
   if (!(p.arrive_radius_m >= 0.0) || !std::isfinite(p.arrive_radius_m))
@@ -72,6 +92,10 @@ void bindParams(io::ParamTable& t, const std::string& prefix, HiTMapPlanner::Par
   HITMAP_PARAM(t, prefix, p, give_up_radius_m, "frontier nodes this near a given-up one are not chosen again");
   HITMAP_PARAM(t, prefix, p, arrive_radius_m, "the chosen frontier is given up once the robot is this near it");
   HITMAP_PARAM(t, prefix, p, look_frames, "frames the robot turns to look when its path is cut at hidden cells beside it");
+  HITMAP_PARAM(
+      t, prefix, p, detour_frames,
+      "frames the plans begin with a path over the local map's cells after one was cut beside the robot (0: off)");
+  HITMAP_PARAM(t, prefix, p, detour_m, "... up to their first waypoint this far along");
   HITMAP_PARAM(t, prefix, p, stall_frames, "... or once the robot stayed within 0.3 m this many frames driving to it");
   HITMAP_PARAM(t, prefix, p, avoid_frames,
                "frames the next avoid_ahead_m of a path the robot stalled on stay out of the searches (0: off)");
@@ -88,6 +112,8 @@ void bindParams(io::ParamTable& t, const std::string& prefix, HiTMapPlanner::Par
 
 Plan HiTMapPlanner::step(const PlannerInput& in) {
   Plan plan = decide(in);
+  detoured_ = in.frame < detour_until_ && plan.waypoints_O.size() >= 2;
+  if (detoured_) detourNearRobot(in.map->occupancy(), plan.waypoints_O);
   last_plan_ = plan.waypoints_O;  // what the controller's next feedback, and the robot's motion, are about
   return plan;
 }
@@ -105,8 +131,15 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
   // Give up the frontier the robot cannot get to (see Params::blocked_frames).
   using Control = ControlFeedback::Status;
   blocked_ = in.last_control.status == Control::Blocked ? blocked_ + 1 : 0;
-  const bool stopped_at_cut = in.last_control.cut && in.last_control.status == Control::Reached;
+  bool stopped_at_cut = in.last_control.cut && in.last_control.status == Control::Reached;
   const Vec2 robot = in.T_O_B.translation();
+  const bool cut_beside = stopped_at_cut && (in.last_control.cut_at_O - robot).norm() <= kStallRadiusM;
+  // Cut beside the robot on a plan that did not detour: the next plans do (Params::detour_frames), and the cut
+  // counts for nothing yet.
+  if (cut_beside && !detoured_ && params_.detour_frames > 0) {
+    detour_until_ = in.frame + static_cast<std::uint32_t>(params_.detour_frames);
+    stopped_at_cut = false;
+  }
   // A path cut right at the robot (hidden cells beside it): turn on the spot to look at them first, for look_frames
   // frames at this spot, before the frontier is given up - the cells are often only out of the camera's view, and
   // every other path from here would be cut the same way.
@@ -199,7 +232,7 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
       const double d = step_out_m + (nodes[n].position_O - from).norm();
       if (d > radius + step_out_m || !map::segmentIsFree(occupancy, from, nodes[n].position_O, /*optimistic=*/true))
         continue;
-      const bool hidden = !map::segmentIsFree(occupancy, from, nodes[n].position_O, map::FreeMask::Cautious);
+      const bool hidden = crossesHidden(occupancy, from, nodes[n].position_O);
       starts.push_back({static_cast<std::uint32_t>(n), d + (hidden ? params_.hidden_start_penalty_m : 0.0)});
     }
     if (!starts.empty()) break;
@@ -315,16 +348,12 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
   if (known_walls_) walls_.goalDistances(in.goal_O, candidate_points_, goal_distances_);
   if (std::none_of(goal_distances_.begin(), goal_distances_.end(), [](double d) { return std::isfinite(d); }))
     for (std::size_t i = 0; i < candidate_points_.size(); ++i) goal_distances_[i] = (candidate_points_[i] - in.goal_O).norm();
-  int chosen = -1;
-  best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < candidates_.size(); ++i) {
-    const Vec2& f = candidate_points_[i];
-    const double u = utility(f, goal_distances_[i], candidates_[i].robot_cost);
-    if (u < best) {
-      best = u;
-      chosen = static_cast<int>(i);
-    }
-  }
+  // The candidates in the order of their utility (ties: the order considered).
+  ranked_.resize(candidates_.size());
+  for (std::size_t i = 0; i < candidates_.size(); ++i)
+    ranked_[i] = {utility(candidate_points_[i], goal_distances_[i], candidates_[i].robot_cost),
+                  static_cast<std::uint32_t>(i)};
+  std::sort(ranked_.begin(), ranked_.end());
   // The frontier being driven to dropped out of the graph (an edge through a narrow door flickers as the cells at its
   // jambs change class): keep to the last path for a while instead of turning to another frontier - unless it leads
   // through a place the stall rule avoids (the searches leave those out; the held path must too).
@@ -338,16 +367,49 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
     return plan;
   }
   held_ = 0;
-  if (chosen < 0) {
-    last_path_.clear();
+  // The best candidate with a way to it. A frontier beyond the local area may have none this frame: its component is
+  // reached through one of the local area's components, but no vertex of that one reached here links on (the live
+  // map cut the submap's frozen roadmap, or the vertex across is avoided). Choosing it anyway left the robot turning
+  // on the spot with no path until the stall rule gave it up, 21 frames for each such frontier (a `rooms` run of
+  // the W_d / W_l ablation went through five of them and ended `stuck`).
+  for (const auto& [u, i] : ranked_) {
+    if (!(u < std::numeric_limits<double>::infinity())) break;  // no way to the goal from it (known_walls)
+    const Candidate& c = candidates_[i];
+    std::vector<Vec2> path = c.node != topology::LocalArea::kNoNode ? pathTo(c.node) : routeTo(c.far);
+    if (path.empty()) continue;
+    last_frontier_ = c.position_O;
+    plan.waypoints_O = std::move(path);
+    plan.mode = "explore";
+    last_path_ = plan.waypoints_O;
     return plan;
   }
-  const Candidate& c = candidates_[static_cast<std::size_t>(chosen)];
-  last_frontier_ = c.position_O;
-  plan.waypoints_O = c.node != topology::LocalArea::kNoNode ? pathTo(c.node) : routeTo(c.far);
-  plan.mode = "explore";
-  last_path_ = plan.waypoints_O;
+  last_path_.clear();
+  // Nothing left to drive to: the frontiers given up are tried again from the next frame (the robot turns on the
+  // spot meanwhile). Where each was given up the map may have changed since, and without this a robot that gave up
+  // its way out (a door it was blocked at, before the map showed it wide enough) stands for ever.
+  given_up_.clear();
   return plan;
+}
+
+bool HiTMapPlanner::detourNearRobot(const map::OccupancyGrid& occupancy, std::vector<Vec2>& path) {
+  std::size_t k = 0;
+  double along = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    along += (path[i] - path[i - 1]).norm();
+    if (along >= params_.detour_m && occupancy.isFree(path[i], map::FreeMask::Cautious)) {
+      k = i;
+      break;
+    }
+  }
+  for (std::size_t i = path.size() - 1; k == 0 && i >= 1; --i)
+    if (occupancy.isFree(path[i], map::FreeMask::Cautious)) k = i;
+  if (k == 0) return false;
+  std::vector<Vec2> leg =
+      detour_search_.shortestPath(occupancy, map::FreeMask::Cautious, path.front(), path[k], params_.start_radius_m);
+  if (leg.size() < 2) return false;
+  leg.insert(leg.end(), path.begin() + static_cast<std::ptrdiff_t>(k + 1), path.end());
+  path = std::move(leg);
+  return true;
 }
 
 void HiTMapPlanner::pin(int submap, std::uint32_t frame) {
@@ -364,15 +426,21 @@ void HiTMapPlanner::pin(int submap, std::uint32_t frame) {
 void HiTMapPlanner::searchBeyond(const HiTMap& map, const topology::LocalArea& area) {
   const topology::ComponentGraph& graph = map.components();
   graph.centroidsInOdometry(map.topology(), centroids_O_);
-  // The components the robot reaches inside the local area start the search, each at its cheapest node.
+  // The components the robot reaches inside the local area start the search, each at its cheapest node. The
+  // search does not follow an edge from one of them to another component of the local area's submaps: the local
+  // area's own graph (with the live map's cuts) says whether the robot gets there, and a route through an edge it
+  // contradicts leads to a component the robot does not reach, with no exit to drive to (routeExit). A route may
+  // still leave the local area and come back into it (round a loop longer than the area).
   std::vector<topology::ComponentGraph::Start> starts;
+  in_area_.assign(graph.componentCount(), 0);
+  for (std::uint32_t c = 0; c < graph.componentCount(); ++c) in_area_[c] = area.hasSubmap(graph.component(c).submap);
   const auto& nodes = area.nodes();
   for (std::size_t n = 0; n < nodes.size(); ++n) {
     if (!std::isfinite(cost_[n]) || nodes[n].ref.isLive()) continue;
     const std::int64_t c = graph.componentOf(nodes[n].ref.submap, nodes[n].ref.index);
     if (c >= 0) starts.push_back({static_cast<std::uint32_t>(c), cost_[n]});
   }
-  graph.search(starts, centroids_O_, component_cost_, component_parent_);
+  graph.search(starts, centroids_O_, component_cost_, component_parent_, &in_area_);
 }
 
 bool HiTMapPlanner::beyond(const HiTMap& map, const topology::LocalArea& area, std::uint32_t c) const {

@@ -9,6 +9,7 @@
 
 #include "hitmap/io/ParamTable.h"
 #include "hitmap/planners/ExplorationPlanner.h"
+#include "hitmap/planners/common/GridSearch.h"
 #include "hitmap/planners/common/MotionWatch.h"
 #include "hitmap/planners/hitmap/AvoidedPlaces.h"
 #include "hitmap/planners/hitmap/ObstacleMemory.h"
@@ -22,7 +23,9 @@ namespace hitmap::planners {
 // The searches start from every node within start_radius_m that the robot reaches in a straight line on the local
 // map, each at its distance (LocalArea::shortestPath with several starts); a robot inside an inflated margin steps
 // out to the nearest free cell first. Frontier nodes nearer than min_frontier_distance_m are skipped, except the
-// one being driven to. No node or no frontier reachable: an empty plan (the robot turns on the spot).
+// one being driven to. The candidates are tried in the order of U until one has a way (a far frontier's route may
+// have no exit from the local area this frame). No node or no frontier reachable: an empty plan (the robot turns on
+// the spot).
 // Two levels, as the paper's: the local area (current submap, its topological neighbours, the submaps in the
 // local map's window, the live roadmap) is searched from the robot's nodes in full; a target beyond it (the goal
 // near a vertex of a far submap, a frozen frontier vertex there) is reached through the ComponentGraph - the
@@ -94,6 +97,13 @@ class HiTMapPlanner : public ExplorationPlanner {
     // When the controller cut the path at hidden cells right beside the robot, it first turns on the spot (an empty
     // plan) for up to look_frames frames to see them, then gives the frontier up.
     int look_frames = 8;
+    // Before that: when the cut lies right beside the robot, the plans of the next detour_frames frames (0: off)
+    // begin with a path over the local map's cells (cautious mask) to their first waypoint detour_m on. A frozen
+    // roadmap edge through a door two cells wide on the current map clips a jamb's margin as the map draws it now,
+    // and the controller cuts it there; looking does not change that, and each frontier given up meets the same
+    // door. Only a plan cut beside the robot while detouring turns the robot to look.
+    int detour_frames = 20;
+    double detour_m = 1.0;
     // dist(F, goal): "euclidean" (paper) or "known_walls" (around the walls seen so far, ObstacleMemory).
     std::string goal_distance = "euclidean";
     double known_walls_cell_m = 0.3;        // ObstacleMemory's coarse cell
@@ -119,6 +129,8 @@ class HiTMapPlanner : public ExplorationPlanner {
     backtrace_pause_ = 0;
     looked_ = 0;
     look_spot_ = Vec2::Zero();
+    detour_until_ = 0;
+    detoured_ = false;
     walls_.clear();
   }
   std::size_t memoryBytes() const override { return known_walls_ ? walls_.memoryBytes() : 0; }
@@ -149,6 +161,9 @@ class HiTMapPlanner : public ExplorationPlanner {
   bool routeExit(const HiTMap& map, const topology::LocalArea& area, const FarTarget& target, std::uint32_t& exit,
                  Vec2& across_O, int& across_submap) const;
   void pin(int submap, std::uint32_t frame);  // Params::pin_frames
+  // Params::detour_frames: replaces the path's start, up to its first waypoint detour_m on (or its last) that is
+  // cautious-free, by a grid path on the cautious mask; false (path unchanged) when there is none.
+  bool detourNearRobot(const map::OccupancyGrid& occupancy, std::vector<Vec2>& path);
 
   Params params_;
   std::optional<Vec2> last_frontier_;
@@ -161,6 +176,9 @@ class HiTMapPlanner : public ExplorationPlanner {
   bool backtracing_ = false;     // the last plan was a backtrace
   int backtrace_pause_ = 0;      // frames left without backtrace after a stall
   int looked_ = 0;               // frames turned to look at look_spot_ (where a path was cut at the robot)
+  std::uint32_t detour_until_ = 0;  // plans begin with a grid path while frame < detour_until_
+  bool detoured_ = false;           // the last plan was given while detouring
+  GridSearch detour_search_;
   Vec2 look_spot_ = Vec2::Zero();
   bool known_walls_ = false;     // goal_distance == "known_walls"
   ObstacleMemory walls_;
@@ -170,8 +188,10 @@ class HiTMapPlanner : public ExplorationPlanner {
   std::vector<double> cost_;
   std::vector<double> component_cost_;
   std::vector<std::uint32_t> component_parent_;
+  std::vector<std::uint8_t> in_area_;  // per component: its submap is in the local area
   std::vector<Vec2> centroids_O_;
   std::vector<Candidate> candidates_;
+  std::vector<std::pair<double, std::uint32_t>> ranked_;     // (utility, candidate), best first
   std::vector<std::pair<double, std::uint32_t>> far_order_;  // (utility bound, component)
   std::vector<Vec2> last_plan_;  // the plan returned last, whatever its mode
   MotionWatch progress_watch_;   // stalls on any plan (avoid_frames)

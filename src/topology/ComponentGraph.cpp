@@ -167,13 +167,20 @@ void ComponentGraph::centroidsInOdometry(const Topology& topology, std::vector<V
 }
 
 void ComponentGraph::search(const std::vector<Start>& starts, const std::vector<Vec2>& positions_O,
-                            std::vector<double>& cost, std::vector<std::uint32_t>& parent) const {
+                            std::vector<double>& cost, std::vector<std::uint32_t>& parent,
+                            const std::vector<std::uint8_t>* local) const {
   std::vector<std::pair<std::uint32_t, double>> from;
-  for (const Start& s : starts) from.emplace_back(s.component, s.cost_m);
+  std::vector<std::uint8_t> is_start(local != nullptr ? components_.size() : 0, 0);
+  for (const Start& s : starts) {
+    from.emplace_back(s.component, s.cost_m);
+    if (local != nullptr) is_start[s.component] = 1;
+  }
   dijkstra(
       components_.size(), from,
       [&](std::uint32_t v, const auto& relax) {
-        for (std::uint32_t w : adjacency_[v]) relax(w, (positions_O[v] - positions_O[w]).norm());
+        const bool from_start = local != nullptr && is_start[v];
+        for (std::uint32_t w : adjacency_[v])
+          if (!from_start || !(*local)[w]) relax(w, (positions_O[v] - positions_O[w]).norm());
       },
       cost, &parent);
 }

@@ -59,14 +59,17 @@ class ComponentGraph {
 
   // Multi-source Dijkstra over the components from starts (component, cost already paid), edge costs the
   // distances between centroids (positions_O from centroidsInOdometry). cost: infinity where unreachable;
-  // parent: the previous component on the cheapest route (kNone at a start).
+  // parent: the previous component on the cheapest route (kNone at a start). With `local` given (the components of a
+  // planner's local area, local[c] != 0, whose starts are those it reaches), an edge from a start to another local
+  // component is not followed: the local area's own graph says which of them the start reaches (those are starts).
+  // A route that leaves the local components may come back into them.
   static constexpr std::uint32_t kNone = kNoParent;
   struct Start {
     std::uint32_t component = 0;
     double cost_m = 0.0;
   };
   void search(const std::vector<Start>& starts, const std::vector<Vec2>& positions_O, std::vector<double>& cost,
-              std::vector<std::uint32_t>& parent) const;
+              std::vector<std::uint32_t>& parent, const std::vector<std::uint8_t>* local = nullptr) const;
 
   std::size_t memoryBytes() const;
 

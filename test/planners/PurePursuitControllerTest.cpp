@@ -289,9 +289,15 @@ TEST(PurePursuitController, LeavesTheHiddenCellsMarginItStandsIn) {
   params.leave_hidden_margin = true;
   const PurePursuitController c(params);
   const Pose2 start(0.75, 0.05, M_PI);
-  // Without the rule the path is cut at the robot, which reports Reached where it stands.
-  const auto stays =
-      PurePursuitController(PurePursuitController::Params{}).compute(start, {{0.75, 0.05}, {-1.5, 0.05}}, map);
+  // Without the rule a robot whose own cell alone lies in the margin leaves it too: neither the cut nor the arcs judge
+  // the robot's own cell on the cautious mask. One cell deeper in, the path is cut at the robot, which reports
+  // Reached where it stands.
+  const PurePursuitController plain(PurePursuitController::Params{});
+  const auto own_cell = plain.compute(start, {{0.75, 0.05}, {-1.5, 0.05}}, map);
+  EXPECT_EQ(own_cell.status, Status::Following);
+  EXPECT_FALSE(own_cell.cut);
+  EXPECT_GT(own_cell.v_mps, 0.0);
+  const auto stays = plain.compute(Pose2(0.85, 0.05, M_PI), {{0.85, 0.05}, {-1.5, 0.05}}, map);
   EXPECT_EQ(stays.status, Status::Reached);
   EXPECT_TRUE(stays.cut);
   ASSERT_TRUE(map.isFree(start.translation(), hitmap::map::FreeMask::Strict));

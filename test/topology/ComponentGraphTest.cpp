@@ -94,6 +94,54 @@ TEST(ComponentGraph, SplitsEachFrozenSubmapIntoItsConnectedPartsAndJoinsThemOnly
   }
 }
 
+TEST(ComponentGraph, SearchFromALocalAreaFollowsNoEdgeFromAStartToAnotherLocalComponentButMayComeBackIntoOne) {
+  // The north corridor's parts form a chain along x, one per submap. A planner's local area holds some submaps: it
+  // answers for the edges between their components, so a start (a component the local area reaches) does not
+  // reach another local component through the component graph, while a route out of the local components may
+  // come back into one (round a loop longer than the area).
+  Drive d;
+  for (int step = 0; step <= 90; ++step) d.step(3 * step, 0, twoCorridors);  // 27 m east
+  ASSERT_GE(d.topology.currentId(), 4);
+  std::vector<Vec2> centroids;
+  d.components.centroidsInOdometry(d.topology, centroids);
+  auto northOf = [&](int submap) {
+    for (std::uint32_t c = 0; c < d.components.componentCount(); ++c)
+      if (d.components.component(c).submap == submap && centroids[c].y() > 0.0) return c;
+    ADD_FAILURE() << "no north part in submap " << submap;
+    return 0u;
+  };
+  const std::uint32_t n0 = northOf(0), n1 = northOf(1), n2 = northOf(2), n3 = northOf(3);
+  auto localSubmaps = [&](std::set<int> submaps) {
+    std::vector<std::uint8_t> local(d.components.componentCount(), 0);
+    for (std::uint32_t c = 0; c < d.components.componentCount(); ++c)
+      local[c] = submaps.count(d.components.component(c).submap) ? 1 : 0;
+    return local;
+  };
+  std::vector<double> cost;
+  std::vector<std::uint32_t> parent;
+  // Submaps 0 and 1 local, the robot reaching only submap 0's part: n1 is not reached, nor anything beyond it.
+  const auto local01 = localSubmaps({0, 1});
+  d.components.search({{n0, 0.0}}, centroids, cost, parent, &local01);
+  EXPECT_TRUE(std::isfinite(cost[n0]));
+  EXPECT_FALSE(std::isfinite(cost[n1]));
+  EXPECT_FALSE(std::isfinite(cost[n2]));
+  // Both reached there (two starts): the route goes on from n1, at its own start cost.
+  d.components.search({{n0, 0.0}, {n1, 2.0}}, centroids, cost, parent, &local01);
+  ASSERT_TRUE(std::isfinite(cost[n2]));
+  EXPECT_EQ(parent[n2], n1);
+  EXPECT_NEAR(cost[n2], 2.0 + (centroids[n2] - centroids[n1]).norm(), 1e-9);
+  // Submaps 0 and 2 local: from n0 out through n1 and back into n2, and on to n3.
+  const auto local02 = localSubmaps({0, 2});
+  d.components.search({{n0, 0.0}}, centroids, cost, parent, &local02);
+  ASSERT_TRUE(std::isfinite(cost[n3]));
+  EXPECT_EQ(parent[n2], n1);
+  EXPECT_EQ(parent[n3], n2);
+  // Without a local area the chain is reached whole, as before.
+  d.components.search({{n0, 0.0}}, centroids, cost, parent);
+  EXPECT_TRUE(std::isfinite(cost[n1]));
+  EXPECT_EQ(parent[n1], n0);
+}
+
 TEST(LocalArea, MergesAFarSubmapThatReachesIntoTheWindowWhenTheRobotComesBack) {
   Drive d;
   const auto open = [](int gx, int gy) { return std::abs(gy) <= 20 && gx >= -30 ? CellClass::Traversable : CellClass::NonTraversable; };
