@@ -65,7 +65,8 @@ class HiTMapPlanner : public ExplorationPlanner {
     double min_frontier_distance_m = 1.0;
     // A frontier the robot cannot get to - the controller blocked for blocked_frames frames in a row, or it stopped
     // where the plan was cut at hidden space - is given up: no frontier node within give_up_radius_m of it is
-    // chosen again in this episode.
+    // chosen again, until no candidate is left (then the given-up ones are tried again: the map may have changed
+    // where each was given up).
     int blocked_frames = 6;
     double give_up_radius_m = 0.6;
     // The chosen frontier is kept as a candidate while the robot drives to it, however near (min_frontier_distance_m
