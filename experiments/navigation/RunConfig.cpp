@@ -32,8 +32,11 @@ RunConfig runProfile(const std::string& name) {
     throw Error("--profile '" + name + "' is not a profile (expected sim or real)");
   }
   m.mapper.inflation.robot_radius_m = c.episode.robot.radius_m + 0.5 * m.mapper.elevation.resolution_m + 0.02;
-  // The inflation is over cell centres; the controller's square tests take the robot's disc.
-  c.agent.controller.body_radius_m = c.episode.robot.radius_m;
+  // The inflation is over cell centres; the controller's square tests take the robot's disc, 0.02 m wider: they
+  // judge the arc every check_step_m, and between two samples a curved arc passes nearer to a cell's corner than at
+  // either (the bug trap's unseen jamb: 0.201 m at the samples, a collision in between; stop 23). They are off by
+  // default (controller.keep_disc_off_unknown, keep_body_off_obstacles).
+  c.agent.controller.body_radius_m = c.episode.robot.radius_m + 0.02;
   c.episode.max_frames = 1500;
   return c;
 }

@@ -21,8 +21,9 @@ inline navigation::NavigationAgent::Params simAgentConfig() {
   p.map.topology.submap_interval_m = 5.0;
   // Obstacles are inflated from cell centres: half a cell more keeps the 0.2 m disc off their edges.
   p.map.mapper.inflation.robot_radius_m = 0.2 + 0.05 + 0.02;
-  // The controller's body for its square tests, as navigate sets it (they are off by default).
-  p.controller.body_radius_m = 0.2;
+  // The controller's body for its square tests, as navigate sets it (the 0.2 m disc and a 0.02 m margin; they are
+  // off by default).
+  p.controller.body_radius_m = 0.2 + 0.02;
   return p;
 }
 
