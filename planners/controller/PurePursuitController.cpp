@@ -149,36 +149,44 @@ bool PurePursuitController::sweepsUnknown(const map::OccupancyGrid& map, const V
   return false;
 }
 
+int PurePursuitController::firstCut(const map::OccupancyGrid& map, const Vec2& robot, double unjudged_m, const Vec2& a,
+                                    const Vec2& b, int* samples) {
+  // The robot's own cell is not judged: its disc covers what it covers there already (a hidden cell turned up in
+  // the margin beside a robot standing still - in the camera's blind zone it stays hidden - would cut every path
+  // at the robot).
+  int robot_ix = -1, robot_iy = -1;
+  map.grid.cellOf(robot, robot_ix, robot_iy);
+  const Vec2 d = b - a;
+  const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / (0.5 * map.grid.resolution_m))));
+  if (samples) *samples = n;
+  for (int k = 1; k <= n; ++k) {
+    const Vec2 p = a + d * (static_cast<double>(k) / n);
+    int ix = 0, iy = 0;
+    const bool judged =
+        (p - robot).norm() > unjudged_m && map.grid.cellOf(p, ix, iy) && (ix != robot_ix || iy != robot_iy);
+    if (judged && !map.isFree(p, map::FreeMask::Cautious)) return k;
+  }
+  return 0;
+}
+
 std::vector<Vec2> PurePursuitController::cutAtUnknown(const Vec2& robot, const std::vector<Vec2>& path,
                                                       const map::OccupancyGrid& map, bool* cut) const {
   if (cut) *cut = false;
   if (!params_.cautious || path.size() < 2) return path;
-  const double step = 0.5 * map.grid.resolution_m;
   // As for arcs (arcIsFree): a robot inside the inflated margin (with leave_hidden_margin, inside the hidden cells'
   // margin) does not judge its first start_free_radius_m.
   const bool escaping =
       !map.isFree(robot, params_.leave_hidden_margin ? map::FreeMask::Cautious : map::FreeMask::Strict);
   const double unjudged_m = std::max(params_.near_radius_m, escaping ? params_.start_free_radius_m : 0.0);
-  // Nor the robot's own cell: its disc covers what it covers there already (a hidden cell turned up in the margin
-  // beside a robot standing still - in the camera's blind zone it stays hidden - would cut every path at the robot).
-  int robot_ix = -1, robot_iy = -1;
-  map.grid.cellOf(robot, robot_ix, robot_iy);
   std::vector<Vec2> out{path.front()};
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-    const Vec2 a = path[i], d = path[i + 1] - path[i];
-    const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / step)));
-    Vec2 last_ok = a;
-    for (int k = 1; k <= n; ++k) {
-      const Vec2 p = a + d * (static_cast<double>(k) / n);
-      int ix = 0, iy = 0;
-      const bool judged =
-          (p - robot).norm() > unjudged_m && map.grid.cellOf(p, ix, iy) && (ix != robot_ix || iy != robot_iy);
-      if (judged && !map.isFree(p, map::FreeMask::Cautious)) {
-        if (last_ok != out.back()) out.push_back(last_ok);
-        if (cut) *cut = true;
-        return out;
-      }
-      last_ok = p;
+    int n = 0;
+    const int k = firstCut(map, robot, unjudged_m, path[i], path[i + 1], &n);
+    if (k > 0) {
+      const Vec2 last_ok = path[i] + (path[i + 1] - path[i]) * (static_cast<double>(k - 1) / n);
+      if (last_ok != out.back()) out.push_back(last_ok);
+      if (cut) *cut = true;
+      return out;
     }
     out.push_back(path[i + 1]);
   }

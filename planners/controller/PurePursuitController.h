@@ -119,6 +119,13 @@ class PurePursuitController {
   // window (cells off the window are not looked at).
   static bool discOverlapsObstacle(const map::OccupancyGrid& map, const Vec2& p_O, double radius_m);
 
+  // The walk cutAtUnknown makes along one segment a-b: n = ceil(|b - a| / half a cell) points a + (b - a) k / n,
+  // k = 1 .. n; returns the first k whose point is judged and not cautious-free, 0 when none is (samples: n).
+  // Judged: inside the window, farther than unjudged_m from `robot`, and not in the robot's own cell. For planners
+  // that must know whether the controller would cut a straight segment from the robot.
+  static int firstCut(const map::OccupancyGrid& map, const Vec2& robot, double unjudged_m, const Vec2& a, const Vec2& b,
+                      int* samples = nullptr);
+
   // The path from its start up to where it first enters a cell, inside the window and farther than near_radius_m
   // from `robot`, that is not cautious-free (the last point kept lies on a cautious-free cell); the whole path when
   // it never does. Sets *cut when it cut.

@@ -9,6 +9,7 @@
 #include "hitmap/common/Timer.h"
 #include "hitmap/planners/common/GridSearch.h"
 #include "hitmap/planners/common/PathGeometry.h"
+#include "hitmap/planners/controller/PurePursuitController.h"
 
 namespace hitmap::planners {
 
@@ -25,22 +26,13 @@ std::vector<Vec2> remainingPath(const std::vector<Vec2>& path, const Vec2& robot
   return rest;
 }
 
-// The segment from-to enters a cell that is not cautious-free, the cell of `from` excepted: the controller's cut
-// (PurePursuitController::cutAtUnknown) does not judge the robot's own cell either, so a robot standing in the
-// hidden cells' margin is not cut at once on every path alike.
+// The controller would cut the segment from-to (a start node's, from the robot) at a cell that is not
+// cautious-free (PurePursuitController::firstCut, nothing near the robot unjudged but its own cell), or it leaves
+// the window.
 bool crossesHidden(const map::OccupancyGrid& occupancy, const Vec2& from, const Vec2& to) {
-  const map::WindowGrid& g = occupancy.grid;
-  int fx = -1, fy = -1;
-  g.cellOf(from, fx, fy);
-  const Vec2 d = to - from;
-  const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / (0.5 * g.resolution_m))));
-  for (int k = 1; k <= n; ++k) {
-    const Vec2 p = from + d * (static_cast<double>(k) / n);
-    int ix = 0, iy = 0;
-    if (!g.cellOf(p, ix, iy)) return true;
-    if ((ix != fx || iy != fy) && !occupancy.isFree(p, map::FreeMask::Cautious)) return true;
-  }
-  return false;
+  int ix = 0, iy = 0;
+  if (!occupancy.grid.cellOf(from, ix, iy) || !occupancy.grid.cellOf(to, ix, iy)) return true;
+  return PurePursuitController::firstCut(occupancy, from, 0.0, from, to) > 0;
 }
 
 ObstacleMemory::Params wallParams(const HiTMapPlanner::Params& p) {
