@@ -57,7 +57,10 @@ sim::AgentCommand RunRecorder::step(const sim::AgentInput& in) {
   r.estimated_O = in.T_O_B;
   r.v_mps = cmd.v_mps;
   r.w_rps = cmd.w_rps;
-  r.mode = oneWord(agent_.lastPlan().mode);
+  const planners::Plan& plan = agent_.lastPlan();
+  r.mode = oneWord(plan.mode);
+  r.plan_waypoints = plan.waypoints_O.size();
+  if (!plan.waypoints_O.empty()) r.plan_end_O = plan.waypoints_O.back();
   HiTMap& map = agent_.map();
   const HiTMapFrame& f = map.lastFrame();
   r.map_ms = f.local.integrate_ms;
@@ -190,16 +193,18 @@ nlohmann::json runSummary(const RunInfo& info, const std::vector<FrameRecord>& f
 
 std::string framesCsv(const std::vector<FrameRecord>& frames) {
   std::ostringstream o;
-  o << "frame,sim_time_s,true_x,true_y,true_yaw,est_x,est_y,est_yaw,step_m,v_mps,w_rps,mode,"
+  o << "frame,sim_time_s,true_x,true_y,true_yaw,est_x,est_y,est_yaw,step_m,v_mps,w_rps,mode,plan_x,plan_y,"
+       "plan_waypoints,"
        "sense_ms,map_ms,traversability_ms,inflation_ms,occupancy_ms,frontiers_ms,roadmap_ms,topology_ms,loop_ms,"
        "correction_ms,plan_ms,planner_map_ms,control_ms,total_ms,"
        "elevation_bytes,traversability_bytes,inflation_bytes,frontiers_bytes,occupancy_bytes,roadmap_bytes,"
-       "local_area_bytes,topology_bytes,seen_bytes,planner_bytes,total_bytes,vertices,submaps,frontier_clusters,event\n";
+       "local_area_bytes,topology_bytes,seen_bytes,planner_bytes,total_bytes,vertices,submaps,frontier_clusters,"
+       "event\n";
   for (const auto& f : frames) {
     o << f.frame << ',' << text(f.sim_time_s) << ',' << text(f.true_W.x) << ',' << text(f.true_W.y) << ','
       << text(f.true_W.yaw) << ',' << text(f.estimated_O.x) << ',' << text(f.estimated_O.y) << ','
       << text(f.estimated_O.yaw) << ',' << text(f.step_m) << ',' << text(f.v_mps) << ',' << text(f.w_rps) << ','
-      << f.mode;
+      << f.mode << ',' << text(f.plan_end_O.x()) << ',' << text(f.plan_end_O.y()) << ',' << f.plan_waypoints;
     for (double ms : {f.sense_ms, f.map_ms, f.traversability_ms, f.inflation_ms, f.occupancy_ms, f.frontiers_ms,
                       f.roadmap_ms, f.topology_ms, f.loop_ms, f.correction_ms, f.plan_ms, f.planner_map_ms,
                       f.control_ms, f.total_ms})

@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -27,6 +28,9 @@ struct FrameRecord {
   double step_m = 0.0;  // arc length this frame's command drove (finish)
   double v_mps = 0.0, w_rps = 0.0;  // commanded
   std::string mode;   // the planner's Plan::mode
+  // Where the plan goes: its last waypoint in O (NaN for an empty plan) and its number of waypoints.
+  Vec2 plan_end_O = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+  std::size_t plan_waypoints = 0;
   // Stages: sense = the simulator's time since the last step (moving the robot, then sensing: outside the
   // agent); map .. correction = HiTMap::update's stages; plan = the planner's step (its own map included:
   // planner_map); control = the rest of the agent's step (controller); total = the agent's step.

@@ -142,10 +142,33 @@ TEST(Navigate, FramesCsvAgreesWithTheSummaryAndTheTruth) {
   ASSERT_EQ(run.result.exit_code, 0) << run.result.err;
   const json s = json::parse(readFile(run.dir / "summary.json"));
   const Csv csv = readCsv(run.dir / "frames.csv");
-  for (const char* col : {"frame", "sim_time_s", "true_x", "true_y", "true_yaw", "est_x", "est_y", "est_yaw", "mode",
-                          "sense_ms", "map_ms", "traversability_ms", "inflation_ms", "frontiers_ms", "roadmap_ms",
-                          "topology_ms", "plan_ms", "control_ms", "total_ms", "total_bytes", "vertices", "submaps",
-                          "frontier_clusters", "event"})
+  for (const char* col : {"frame",
+                          "sim_time_s",
+                          "true_x",
+                          "true_y",
+                          "true_yaw",
+                          "est_x",
+                          "est_y",
+                          "est_yaw",
+                          "mode",
+                          "plan_x",
+                          "plan_y",
+                          "plan_waypoints",
+                          "sense_ms",
+                          "map_ms",
+                          "traversability_ms",
+                          "inflation_ms",
+                          "frontiers_ms",
+                          "roadmap_ms",
+                          "topology_ms",
+                          "plan_ms",
+                          "control_ms",
+                          "total_ms",
+                          "total_bytes",
+                          "vertices",
+                          "submaps",
+                          "frontier_clusters",
+                          "event"})
     csv.column(col);
   ASSERT_EQ(static_cast<int>(csv.rows.size()), s["frames"].get<int>());
   for (const auto& row : csv.rows) ASSERT_EQ(row.size(), csv.header.size());
@@ -153,8 +176,17 @@ TEST(Navigate, FramesCsvAgreesWithTheSummaryAndTheTruth) {
   EXPECT_NEAR(csv.number(0, "true_x"), s["start"][0].get<double>(), 1e-9);
   EXPECT_NEAR(csv.number(0, "true_y"), s["start"][1].get<double>(), 1e-9);
   double driven = 0.0, chords = 0.0;
-  int submap_events = 0;
+  int submap_events = 0, backtrace_frames = 0;
   for (std::size_t k = 0; k < csv.rows.size(); ++k) {
+    // The plan's end: empty for an empty plan. In the forest every backtrace is local, so it ends at the goal (O is
+    // the world frame without drift).
+    const bool planned = csv.number(k, "plan_waypoints") > 0;
+    EXPECT_EQ(csv.rows[k][csv.column("plan_x")].empty(), !planned) << "frame " << k;
+    if (csv.rows[k][csv.column("mode")] == "backtrace") {
+      ++backtrace_frames;
+      EXPECT_NEAR(csv.number(k, "plan_x"), s["goal"][0].get<double>(), 1e-9) << "frame " << k;
+      EXPECT_NEAR(csv.number(k, "plan_y"), s["goal"][1].get<double>(), 1e-9) << "frame " << k;
+    }
     EXPECT_EQ(std::stoi(csv.rows[k][csv.column("frame")]), static_cast<int>(k));
     EXPECT_NEAR(csv.number(k, "sim_time_s"), 0.5 * static_cast<double>(k), 1e-9);
     // No drift in the sim profile: odometry is the truth.
@@ -172,6 +204,7 @@ TEST(Navigate, FramesCsvAgreesWithTheSummaryAndTheTruth) {
   EXPECT_LE(chords, driven + 1e-9);
   EXPECT_GT(chords, 0.9 * (driven - csv.number(csv.rows.size() - 1, "step_m")));
   EXPECT_EQ(submap_events, s["submaps"].get<int>());  // submap 0 starts at frame 0
+  EXPECT_GT(backtrace_frames, 0);                     // the forest's goal comes into view before it is reached
   EXPECT_NE(csv.rows.back()[csv.column("event")].find("goal"), std::string::npos);
   EXPECT_EQ(csv.number(csv.rows.size() - 1, "vertices"), s["vertices"].get<double>());
   EXPECT_EQ(csv.number(csv.rows.size() - 1, "total_bytes"), s["map_bytes_final"].get<double>());
