@@ -37,6 +37,7 @@ elevation:
   noise_a_m: 0.018                       # point height sigma = a + b * range^2: a
   noise_b_per_m: 0.0006                  # point height sigma = a + b * range^2: b
   vertical_span_m: 0.0                   # a cell whose points of one frame span more is vertical: top kept, refused (0: auto, .inf: off)
+  surface_side_m: 0.0                    # bin points this far beyond their hit along the ray (1e-6: wall faces on cell boundaries stay on the wall side; 0: at the hit)
   look_over_min_range_m: 0.5             # cells rays pass over beyond this range are flagged looked over (.inf: off)
   look_over_min_height_m: 0.15           # ... and where the ray runs more than this above its hit
 traversability:

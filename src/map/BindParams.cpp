@@ -16,6 +16,9 @@ void bindParams(io::ParamTable& t, const std::string& prefix, LocalElevationMap:
   HITMAP_PARAM(t, prefix, p, noise_b_per_m, "point height sigma = a + b * range^2: b");
   HITMAP_PARAM(t, prefix, p, vertical_span_m, "a cell whose points of one frame span more is vertical: top kept, refused (0: auto, .inf: off)",
                NonFinite::AllowInfinity);
+  HITMAP_PARAM(t, prefix, p, surface_side_m,
+               "bin points this far beyond their hit along the ray (1e-6: wall faces on cell boundaries stay on the "
+               "wall side; 0: at the hit)");
   HITMAP_PARAM(t, prefix, p, look_over_min_range_m, "cells rays pass over beyond this range are flagged looked over (.inf: off)",
                io::ParamTable::NonFinite::AllowInfinity);
   HITMAP_PARAM(t, prefix, p, look_over_min_height_m, "... and where the ray runs more than this above its hit");

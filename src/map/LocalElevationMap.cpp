@@ -69,6 +69,8 @@ LocalElevationMap::LocalElevationMap(const Params& params) : params_(params) {
   cells_.assign(static_cast<std::size_t>(n_) * n_, HeightCell{});
   frame_span_.assign(cells_.size(), FrameSpan{});
   flags_.assign(cells_.size(), 0);
+  require(p.surface_side_m >= 0.0 && p.surface_side_m <= 0.5 * p.resolution_m, "surface_side_m",
+          "must be in [0, resolution_m / 2]", p.surface_side_m);
   require(p.look_over_min_range_m >= 0.0, "look_over_min_range_m", "must be >= 0 (infinity: off)", p.look_over_min_range_m);
   require(std::isfinite(p.look_over_min_height_m) && p.look_over_min_height_m >= 0.0, "look_over_min_height_m",
           "must be finite and >= 0", p.look_over_min_height_m);
@@ -122,12 +124,19 @@ IntegrationStats LocalElevationMap::integrate(const pcl::PointCloud<pcl::PointXY
   const WindowGrid grid = grid_;
   const Vec3 sensor = T_O_S.translation();
   const bool look_over = std::isfinite(params_.look_over_min_range_m);
+  const double side_m = params_.surface_side_m;
   std::size_t initialized = 0, fused = 0, replaced = 0, rejected = 0;
   const DroppedPoints dropped = forEachPointInBand<std::size_t>(
       cloud_S, T_O_S, base_z_O - params_.band_below_m, base_z_O + params_.band_above_m,
       [&](const Vec3& p_O, std::size_t& key) {
         int ix, iy;
-        if (!grid.cellOf(p_O.head<2>(), ix, iy)) return false;
+        Vec2 at = p_O.head<2>();
+        if (side_m > 0.0) {
+          const Vec2 ray = at - sensor.head<2>();
+          const double len = ray.norm();
+          if (len > 0.0) at += (side_m / len) * ray;
+        }
+        if (!grid.cellOf(at, ix, iy)) return false;
         key = slot(ix, iy);
         return true;
       },

@@ -105,6 +105,14 @@ class LocalElevationMap {
     // look_over_min_range_m infinity: off (nothing is flagged).
     double look_over_min_range_m = 0.5;
     double look_over_min_height_m = 0.15;
+    // A point is binned this far beyond its hit, along its ray in plan view, so that it lands on the side of the
+    // surface it hit (1e-6 is enough; more moves hits on a top near its edge over the edge). A wall face on a cell
+    // boundary - the simulator's walls lie on whole 0.05 m, the local map's cells on 0.1 m - otherwise puts its
+    // points in the floor cell in front as their rounding goes, and that cell becomes part of the wall: the rooms'
+    // 1 m doors read 0.6 m, two free cells for the robot's centre (1e-6: four). 0 (the default): the hit itself.
+    // Off by default: the default runs do worse on the truer map, and a gem_costmap run ends stuck (README "Wall
+    // faces on cell boundaries"). The GlobalElevationMap of the baselines bins at the hit always.
+    double surface_side_m = 0.0;
   };
 
   LocalElevationMap();  // default Params

@@ -301,6 +301,15 @@ TEST(LocalElevationMap, RefusesImpossibleParametersNamingThem) {
   p = P(); p.max_variance_m2 = 1e-5; check(p, "max_variance_m2", ">= min_variance_m2");
   p = P(); p.noise_a_m = -0.01; check(p, "noise_a_m", ">= 0");
   p = P(); p.noise_b_per_m = std::nan(""); check(p, "noise_b_per_m", "finite");
+  p = P();
+  p.surface_side_m = -1e-6;
+  check(p, "surface_side_m", "[0, resolution_m / 2]");
+  p = P();
+  p.surface_side_m = 0.06;
+  check(p, "surface_side_m", "[0, resolution_m / 2]");
+  p = P();
+  p.surface_side_m = std::nan("");
+  check(p, "surface_side_m", "[0, resolution_m / 2]");
 
   // Both parities are fine: 5 m / 0.1 (50 cells) and 15 m / 0.2 (75 cells), and the smallest window.
   EXPECT_EQ(LocalElevationMap(mapParams(5.0, 0.1)).size(), 50);
@@ -721,4 +730,48 @@ TEST(LocalElevationMap, MemoryIsConstantOverA100MetreDrive) {
   }
   EXPECT_GT(driven, 99.0);
   EXPECT_GT(expectMatchesTruth(map, w, 1e-3f, 1e-3f), 300);
+}
+
+// Walls whose faces lie on cell boundaries (x = +-1.3, +-2.1 on the window's 0.1 m cells), seen face-on from both
+// sides: with surface_side_m the faces' points are binned on the walls' side, so the floor cells in front keep the
+// floor and each wall starts at its face. (At 0 a hit at a face falls on either side as its rounding goes, and the
+// floor cell before the face takes the wall's top - here all 12: a door between two such faces reads two cells
+// narrower.)
+TEST(LocalElevationMap, FacesOnCellBoundariesStayOnTheWallsSide) {
+  World w("faces", "test", -5.0, -5.0, 200, 200, 0.05);
+  w.raiseRect(Vec2(1.7, 0.6), Vec2(0.8, 0.8), 0.0, 1.0f);    // x in [1.3, 2.1], y in [0.2, 1.0]
+  w.raiseRect(Vec2(-1.7, -0.6), Vec2(0.8, 0.8), 0.0, 1.0f);  // x in [-2.1, -1.3], y in [-1.0, -0.2]
+  const HeightFieldRayCaster caster(w);
+  const DepthCamera camera(caster, DepthCamera::Params());
+  for (const double side_m : {1e-6, 0.0}) {
+    SCOPED_TRACE("surface_side_m " + std::to_string(side_m));
+    Rng rng(1);
+    LocalElevationMap::Params p = mapParams(5.0, 0.1);
+    p.surface_side_m = side_m;
+    LocalElevationMap map(p);
+    map.moveTo(Vec2(0.0, 0.0));
+    for (const double yaw : {0.0, M_PI}) {
+      const SensorFrame f = camera.capture(Pose2(0.0, 0.0, yaw), rng);
+      map.integrate(f.cloud, f.T_W_S, 0.0);
+    }
+    const WindowGrid g = map.grid();
+    int floor_cells = 0, wall_cells = 0, wrong = 0;
+    for (int iy = 0; iy < g.size; ++iy)
+      for (int ix = 0; ix < g.size; ++ix) {
+        const Vec2 c = g.cellCenter(ix, iy);
+        if (std::abs(std::abs(c.y()) - 0.6) > 0.3 || c.x() * c.y() < 0.0 || !map.isKnown(ix, iy)) continue;
+        if (std::abs(std::abs(c.x()) - 1.25) < 1e-6) {  // in front of a face
+          ++floor_cells;
+          if (std::abs(map.height(ix, iy)) > 1e-3f || map.isVertical(ix, iy)) ++wrong;
+        }
+        if (std::abs(std::abs(c.x()) - 1.35) < 1e-6 && map.height(ix, iy) >= 0.5f) ++wall_cells;  // a face's own cell
+      }
+    EXPECT_EQ(floor_cells, 12);
+    if (side_m > 0.0) {
+      EXPECT_EQ(wrong, 0);
+      EXPECT_EQ(wall_cells, 12);
+    } else {
+      EXPECT_GT(wrong, 0) << "the boundary error surface_side_m is for did not occur (12 of 12 cells when written)";
+    }
+  }
 }
