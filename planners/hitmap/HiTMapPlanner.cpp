@@ -230,157 +230,204 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
     if (!starts.empty()) break;
   }
   if (starts.empty()) return plan;
-  // The avoided places, except the start nodes (the robot is there already).
-  const std::vector<std::uint8_t>* avoid = nullptr;
-  if (!avoided_.empty() && avoided_.mask(nodes, avoid_mask_)) {
-    for (const auto& s : starts) avoid_mask_[s.node] = 0;
-    avoid = &avoid_mask_;
-  }
-  // One search over the local area gives every node's cost from the robot (what it reaches, where the route
-  // beyond starts); the path to the one chosen is an A* of its own (its ties broken towards the target).
-  area.costsFrom(starts, cost_, avoid);
-  auto reached = [&](std::size_t n) { return std::isfinite(cost_[n]); };
   std::vector<std::uint8_t> is_start(nodes.size(), 0);
   for (const auto& s : starts) is_start[s.node] = 1;
-
-  auto pathTo = [&](std::uint32_t target) {
-    const auto ids = area.shortestPath(starts, target, nullptr, avoid);
-    std::vector<Vec2> w;
-    w.reserve(ids.size() + 2);
-    w.push_back(robot);
-    if (step_out_m > 0.0) w.push_back(from);
-    for (std::uint32_t id : ids) w.push_back(nodes[id].position_O);
-    return w;
-  };
-  searchBeyond(*in.map, area);
-  // The way to a target beyond the local area: the local path to the exit the component route leaves by, then
-  // the vertex across (one roadmap edge further; the next frames' local areas take the rest).
-  auto routeTo = [&](const FarTarget& t) {
-    std::uint32_t exit = 0;
-    Vec2 across = Vec2::Zero();
-    int across_submap = -1;
-    if (!routeExit(*in.map, area, t, exit, across, across_submap)) return std::vector<Vec2>();
-    pin(across_submap, in.frame);
-    std::vector<Vec2> w = pathTo(exit);
-    w.push_back(across);
-    return w;
-  };
-
-  // Backtrace: the goal is in the known roadmap, in the local area or beyond it.
-  int goal_node = -1;
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t n = 0; n < nodes.size(); ++n) {
-    const double d = (nodes[n].position_O - in.goal_O).norm();
-    if (reached(n) && d <= params_.goal_radius_m && d < best) {
-      best = d;
-      goal_node = static_cast<int>(n);
+  // Two passes. The second runs only when the first finds nothing to drive to (it would leave the robot turning on
+  // the spot): it starts the searches from every node the robot reaches over the local map's known free cells as
+  // well (Params: a grid path leads to each), because the roadmap may hold no edge out of where the robot stands
+  // though the cells do - a door two cells wide on the current map, which a frozen edge clipped and no live one
+  // threads. Without it the robot in a room whose door the roadmap lost turned there for good (an ablation rooms
+  // run, W_d 1 / W_l 0.2, `stuck` after 263 frames).
+  std::vector<std::vector<Vec2>> start_legs;  // pass 2: per node, the grid path from the robot (empty: none)
+  for (int pass = 0; pass < 2; ++pass) {
+    if (pass == 1 && !gridStarts(occupancy, robot, nodes, starts, start_legs)) break;
+    // The avoided places, except the start nodes (the robot is there already).
+    const std::vector<std::uint8_t>* avoid = nullptr;
+    if (!avoided_.empty() && avoided_.mask(nodes, avoid_mask_)) {
+      for (const auto& s : starts) avoid_mask_[s.node] = 0;
+      avoid = &avoid_mask_;
     }
-  }
-  if (backtrace_pause_ == 0) {
-    std::optional<FarTarget> far_goal;
-    if (goal_node < 0) far_goal = farGoal(*in.map, area, in.goal_O);
-    if (goal_node >= 0 || far_goal) {
-      plan.waypoints_O = goal_node >= 0 ? pathTo(static_cast<std::uint32_t>(goal_node)) : routeTo(*far_goal);
-      if (goal_node >= 0) plan.waypoints_O.push_back(in.goal_O);
-      plan.mode = "backtrace";
-      backtracing_ = true;
-      if (!plan.waypoints_O.empty()) return plan;
-      plan.mode = "none";
-      backtracing_ = false;
-    }
-  }
+    // One search over the local area gives every node's cost from the robot (what it reaches, where the route
+    // beyond starts); the path to the one chosen is an A* of its own (its ties broken towards the target).
+    area.costsFrom(starts, cost_, avoid);
+    auto reached = [&](std::size_t n) { return std::isfinite(cost_[n]); };
 
-  // Explore: the frontier utility over the local area's reachable frontier nodes and the frozen frontier vertices
-  // of the components the robot reaches beyond it.
-  candidates_.clear();
-  bool current_found = false;
-  auto utility = [&](const Vec2& f, double goal_distance, double robot_cost) {
-    return params_.w_d * goal_distance + (last_frontier_ ? params_.w_l * (*last_frontier_ - f).norm() : 0.0) +
-           params_.w_r * robot_cost;
-  };
-  double bound = std::numeric_limits<double>::infinity();  // the best Euclidean utility considered so far
-  auto consider = [&](const Vec2& f, std::uint32_t node, const FarTarget& target, double robot_cost) {
-    // The node of the frontier being driven to (it may shift by a cell as the roadmap is re-placed) stays a candidate.
-    const bool current = last_frontier_ && (*last_frontier_ - f).norm() <= kSameNodeM;
-    if ((!current && (f - robot).norm() < params_.min_frontier_distance_m) || givenUp(f)) return;
-    current_found = current_found || current;
-    candidates_.push_back({f, node, target, robot_cost});
-    bound = std::min(bound, utility(f, (f - in.goal_O).norm(), robot_cost));
-  };
-  for (std::size_t n = 0; n < nodes.size(); ++n)
-    if (reached(n) && nodes[n].frontier && !is_start[n])
-      consider(nodes[n].position_O, static_cast<std::uint32_t>(n), FarTarget{}, cost_[n]);
-  // Frontier vertices beyond the local area, component by component in the order of a lower bound of their
-  // utility (no vertex of a component is nearer to the goal, or to F_last, than its centroid less its radius):
-  // once the bound reaches the best utility found, the rest cannot win and is not read, so the work does not grow
-  // with the frontier left behind. With known_walls dist(F, goal) is a path length, which the bound does not
-  // cover: every component is read. A component that may hold the frontier being driven to is read always.
-  const topology::ComponentGraph& graph = in.map->components();
-  far_order_.clear();
-  for (std::uint32_t c = 0; c < graph.componentCount(); ++c) {
-    const auto& comp = graph.component(c);
-    if (comp.frontiers.empty() || !beyond(*in.map, area, c)) continue;
-    const Vec2& centre = centroids_O_[c];
-    const double b = known_walls_ ? 0.0
-                                  : params_.w_d * std::max(0.0, (centre - in.goal_O).norm() - comp.radius_m) +
-                                        (last_frontier_ ? params_.w_l * std::max(0.0, (centre - *last_frontier_).norm() - comp.radius_m) : 0.0);
-    far_order_.push_back({b, c});
-  }
-  std::sort(far_order_.begin(), far_order_.end());
-  for (const auto& [b, c] : far_order_) {
-    const auto& comp = graph.component(c);
-    const bool may_hold_current = last_frontier_ && (centroids_O_[c] - *last_frontier_).norm() <= comp.radius_m + kSameNodeM;
-    if (!known_walls_ && b >= bound && !may_hold_current) continue;
-    for (const FarTarget& t : farFrontiers(*in.map, c))
-      consider(t.position_O, topology::LocalArea::kNoNode, t, component_cost_[c] + (t.position_O - centroids_O_[c]).norm());
-  }
-  candidate_points_.resize(candidates_.size());
-  for (std::size_t i = 0; i < candidates_.size(); ++i) candidate_points_[i] = candidates_[i].position_O;
-  goal_distances_.assign(candidate_points_.size(), std::numeric_limits<double>::infinity());
-  if (known_walls_) walls_.goalDistances(in.goal_O, candidate_points_, goal_distances_);
-  if (std::none_of(goal_distances_.begin(), goal_distances_.end(), [](double d) { return std::isfinite(d); }))
-    for (std::size_t i = 0; i < candidate_points_.size(); ++i) goal_distances_[i] = (candidate_points_[i] - in.goal_O).norm();
-  // The candidates in the order of their utility (ties: the order considered).
-  ranked_.resize(candidates_.size());
-  for (std::size_t i = 0; i < candidates_.size(); ++i)
-    ranked_[i] = {utility(candidate_points_[i], goal_distances_[i], candidates_[i].robot_cost),
-                  static_cast<std::uint32_t>(i)};
-  std::sort(ranked_.begin(), ranked_.end());
-  // The frontier being driven to dropped out of the graph (an edge through a narrow door flickers as the cells at its
-  // jambs change class): keep to the last path for a while instead of turning to another frontier - unless it leads
-  // through a place the stall rule avoids (the searches leave those out; the held path must too).
-  std::vector<Vec2> held_path;
-  if (last_frontier_ && !current_found && !last_path_.empty() && held_ < params_.hold_frames)
-    held_path = remainingPath(last_path_, robot);
-  if (!held_path.empty() && !avoided_.blocks(held_path, robot, params_.start_radius_m)) {
-    ++held_;
-    plan.waypoints_O = std::move(held_path);
-    plan.mode = "explore";
-    return plan;
-  }
-  held_ = 0;
-  // The best candidate with a way to it. A frontier beyond the local area may have none this frame: its component is
-  // reached through one of the local area's components, but no vertex of that one reached here links on (the live
-  // map cut the submap's frozen roadmap, or the vertex across is avoided). Choosing it anyway left the robot turning
-  // on the spot with no path until the stall rule gave it up, 21 frames for each such frontier (a `rooms` run of
-  // the W_d / W_l ablation went through five of them and ended `stuck`).
-  for (const auto& [u, i] : ranked_) {
-    if (!(u < std::numeric_limits<double>::infinity())) break;  // no way to the goal from it (known_walls)
-    const Candidate& c = candidates_[i];
-    std::vector<Vec2> path = c.node != topology::LocalArea::kNoNode ? pathTo(c.node) : routeTo(c.far);
-    if (path.empty()) continue;
-    last_frontier_ = c.position_O;
-    plan.waypoints_O = std::move(path);
-    plan.mode = "explore";
-    last_path_ = plan.waypoints_O;
-    return plan;
-  }
+    auto pathTo = [&](std::uint32_t target) {
+      const auto ids = area.shortestPath(starts, target, nullptr, avoid);
+      std::vector<Vec2> w;
+      w.reserve(ids.size() + 2);
+      if (!ids.empty() && ids.front() < start_legs.size() && !start_legs[ids.front()].empty()) {
+        w = start_legs[ids.front()];  // a grid start (pass 2): the grid path to it first
+      } else {
+        w.push_back(robot);
+        if (step_out_m > 0.0) w.push_back(from);
+      }
+      for (std::uint32_t id : ids) w.push_back(nodes[id].position_O);
+      return w;
+    };
+    searchBeyond(*in.map, area);
+    // The way to a target beyond the local area: the local path to the exit the component route leaves by, then
+    // the vertex across (one roadmap edge further; the next frames' local areas take the rest).
+    auto routeTo = [&](const FarTarget& t) {
+      std::uint32_t exit = 0;
+      Vec2 across = Vec2::Zero();
+      int across_submap = -1;
+      if (!routeExit(*in.map, area, t, exit, across, across_submap)) return std::vector<Vec2>();
+      pin(across_submap, in.frame);
+      std::vector<Vec2> w = pathTo(exit);
+      w.push_back(across);
+      return w;
+    };
+
+    // Backtrace: the goal is in the known roadmap, in the local area or beyond it.
+    int goal_node = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t n = 0; n < nodes.size(); ++n) {
+      const double d = (nodes[n].position_O - in.goal_O).norm();
+      if (reached(n) && d <= params_.goal_radius_m && d < best) {
+        best = d;
+        goal_node = static_cast<int>(n);
+      }
+    }
+    if (backtrace_pause_ == 0) {
+      std::optional<FarTarget> far_goal;
+      if (goal_node < 0) far_goal = farGoal(*in.map, area, in.goal_O);
+      if (goal_node >= 0 || far_goal) {
+        plan.waypoints_O = goal_node >= 0 ? pathTo(static_cast<std::uint32_t>(goal_node)) : routeTo(*far_goal);
+        if (goal_node >= 0) plan.waypoints_O.push_back(in.goal_O);
+        plan.mode = "backtrace";
+        backtracing_ = true;
+        if (!plan.waypoints_O.empty()) return plan;
+        plan.mode = "none";
+        backtracing_ = false;
+      }
+    }
+
+    // Explore: the frontier utility over the local area's reachable frontier nodes and the frozen frontier vertices
+    // of the components the robot reaches beyond it.
+    candidates_.clear();
+    bool current_found = false;
+    auto utility = [&](const Vec2& f, double goal_distance, double robot_cost) {
+      return params_.w_d * goal_distance + (last_frontier_ ? params_.w_l * (*last_frontier_ - f).norm() : 0.0) +
+             params_.w_r * robot_cost;
+    };
+    double bound = std::numeric_limits<double>::infinity();  // the best Euclidean utility considered so far
+    auto consider = [&](const Vec2& f, std::uint32_t node, const FarTarget& target, double robot_cost) {
+      // The node of the frontier being driven to (it may shift by a cell as the roadmap is re-placed) stays a
+      // candidate.
+      const bool current = last_frontier_ && (*last_frontier_ - f).norm() <= kSameNodeM;
+      if ((!current && (f - robot).norm() < params_.min_frontier_distance_m) || givenUp(f)) return;
+      current_found = current_found || current;
+      candidates_.push_back({f, node, target, robot_cost});
+      bound = std::min(bound, utility(f, (f - in.goal_O).norm(), robot_cost));
+    };
+    for (std::size_t n = 0; n < nodes.size(); ++n)
+      if (reached(n) && nodes[n].frontier && !is_start[n])
+        consider(nodes[n].position_O, static_cast<std::uint32_t>(n), FarTarget{}, cost_[n]);
+    // Frontier vertices beyond the local area, component by component in the order of a lower bound of their
+    // utility (no vertex of a component is nearer to the goal, or to F_last, than its centroid less its radius):
+    // once the bound reaches the best utility found, the rest cannot win and is not read, so the work does not grow
+    // with the frontier left behind. With known_walls dist(F, goal) is a path length, which the bound does not
+    // cover: every component is read. A component that may hold the frontier being driven to is read always.
+    const topology::ComponentGraph& graph = in.map->components();
+    far_order_.clear();
+    for (std::uint32_t c = 0; c < graph.componentCount(); ++c) {
+      const auto& comp = graph.component(c);
+      if (comp.frontiers.empty() || !beyond(*in.map, area, c)) continue;
+      const Vec2& centre = centroids_O_[c];
+      const double b =
+          known_walls_
+              ? 0.0
+              : params_.w_d * std::max(0.0, (centre - in.goal_O).norm() - comp.radius_m) +
+                    (last_frontier_ ? params_.w_l * std::max(0.0, (centre - *last_frontier_).norm() - comp.radius_m)
+                                    : 0.0);
+      far_order_.push_back({b, c});
+    }
+    std::sort(far_order_.begin(), far_order_.end());
+    for (const auto& [b, c] : far_order_) {
+      const auto& comp = graph.component(c);
+      const bool may_hold_current =
+          last_frontier_ && (centroids_O_[c] - *last_frontier_).norm() <= comp.radius_m + kSameNodeM;
+      if (!known_walls_ && b >= bound && !may_hold_current) continue;
+      for (const FarTarget& t : farFrontiers(*in.map, c))
+        consider(t.position_O, topology::LocalArea::kNoNode, t,
+                 component_cost_[c] + (t.position_O - centroids_O_[c]).norm());
+    }
+    candidate_points_.resize(candidates_.size());
+    for (std::size_t i = 0; i < candidates_.size(); ++i) candidate_points_[i] = candidates_[i].position_O;
+    goal_distances_.assign(candidate_points_.size(), std::numeric_limits<double>::infinity());
+    if (known_walls_) walls_.goalDistances(in.goal_O, candidate_points_, goal_distances_);
+    if (std::none_of(goal_distances_.begin(), goal_distances_.end(), [](double d) { return std::isfinite(d); }))
+      for (std::size_t i = 0; i < candidate_points_.size(); ++i)
+        goal_distances_[i] = (candidate_points_[i] - in.goal_O).norm();
+    // The candidates in the order of their utility (ties: the order considered).
+    ranked_.resize(candidates_.size());
+    for (std::size_t i = 0; i < candidates_.size(); ++i)
+      ranked_[i] = {utility(candidate_points_[i], goal_distances_[i], candidates_[i].robot_cost),
+                    static_cast<std::uint32_t>(i)};
+    std::sort(ranked_.begin(), ranked_.end());
+    // The frontier being driven to dropped out of the graph (an edge through a narrow door flickers as the cells at its
+    // jambs change class): keep to the last path for a while instead of turning to another frontier - unless it leads
+    // through a place the stall rule avoids (the searches leave those out; the held path must too).
+    std::vector<Vec2> held_path;
+    if (pass == 0 && last_frontier_ && !current_found && !last_path_.empty() && held_ < params_.hold_frames)
+      held_path = remainingPath(last_path_, robot);
+    if (!held_path.empty() && !avoided_.blocks(held_path, robot, params_.start_radius_m)) {
+      ++held_;
+      plan.waypoints_O = std::move(held_path);
+      plan.mode = "explore";
+      return plan;
+    }
+    held_ = 0;
+    // The best candidate with a way to it. A frontier beyond the local area may have none this frame: its component is
+    // reached through one of the local area's components, but no vertex of that one reached here links on (the live
+    // map cut the submap's frozen roadmap, or the vertex across is avoided). Choosing it anyway left the robot turning
+    // on the spot with no path until the stall rule gave it up, 21 frames for each such frontier (a `rooms` run of
+    // the W_d / W_l ablation went through five of them and ended `stuck`).
+    for (const auto& [u, i] : ranked_) {
+      if (!(u < std::numeric_limits<double>::infinity())) break;  // no way to the goal from it (known_walls)
+      const Candidate& c = candidates_[i];
+      std::vector<Vec2> path = c.node != topology::LocalArea::kNoNode ? pathTo(c.node) : routeTo(c.far);
+      if (path.empty()) continue;
+      last_frontier_ = c.position_O;
+      plan.waypoints_O = std::move(path);
+      plan.mode = "explore";
+      last_path_ = plan.waypoints_O;
+      return plan;
+    }
+  }  // pass
   last_path_.clear();
   // Nothing left to drive to: the frontiers given up are tried again from the next frame (the robot turns on the
   // spot meanwhile). Where each was given up the map may have changed since, and without this a robot that gave up
   // its way out (a door it was blocked at, before the map showed it wide enough) stands for ever.
   given_up_.clear();
   return plan;
+}
+
+bool HiTMapPlanner::gridStarts(const map::OccupancyGrid& occupancy, const Vec2& robot,
+                               const std::vector<topology::LocalAreaNode>& nodes,
+                               std::vector<topology::LocalArea::Start>& starts, std::vector<std::vector<Vec2>>& legs) {
+  if (!grid_starts_.distances(occupancy, map::FreeMask::Strict, robot, params_.start_radius_m)) return false;
+  const std::vector<float>& d = grid_starts_.distanceField();
+  std::vector<std::uint8_t> started(nodes.size(), 0);
+  for (const auto& s : starts) started[s.node] = 1;
+  legs.assign(nodes.size(), {});
+  bool added = false;
+  for (std::size_t n = 0; n < nodes.size(); ++n) {
+    int ix = 0, iy = 0;
+    if (started[n] || !occupancy.grid.cellOf(nodes[n].position_O, ix, iy)) continue;
+    const std::size_t cell = occupancy.grid.index(ix, iy);
+    if (!std::isfinite(d[cell])) continue;
+    legs[n] = grid_starts_.pathTo(occupancy, map::FreeMask::Strict, static_cast<std::uint32_t>(cell));
+    if (legs[n].size() < 2) {
+      legs[n].clear();
+      continue;
+    }
+    starts.push_back(
+        {static_cast<std::uint32_t>(n), static_cast<double>(d[cell]) + (nodes[n].position_O - legs[n].back()).norm()});
+    added = true;
+  }
+  return added;
 }
 
 bool HiTMapPlanner::detourNearRobot(const map::OccupancyGrid& occupancy, std::vector<Vec2>& path) {

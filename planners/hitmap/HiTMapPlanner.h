@@ -165,6 +165,12 @@ class HiTMapPlanner : public ExplorationPlanner {
   // Params::detour_frames: replaces the path's start, up to its first waypoint detour_m on (or its last) that is
   // cautious-free, by a grid path on the cautious mask; false (path unchanged) when there is none.
   bool detourNearRobot(const map::OccupancyGrid& occupancy, std::vector<Vec2>& path);
+  // The second pass's starts (decide()): adds to starts every node not yet one whose cell the robot reaches over
+  // the strictly free cells, at the grid distance, and fills legs (per node: the grid path to its cell); false
+  // when none is added.
+  bool gridStarts(const map::OccupancyGrid& occupancy, const Vec2& robot,
+                  const std::vector<topology::LocalAreaNode>& nodes, std::vector<topology::LocalArea::Start>& starts,
+                  std::vector<std::vector<Vec2>>& legs);
 
   Params params_;
   std::optional<Vec2> last_frontier_;
@@ -180,6 +186,7 @@ class HiTMapPlanner : public ExplorationPlanner {
   std::uint32_t detour_until_ = 0;  // plans begin with a grid path while frame < detour_until_
   bool detoured_ = false;           // the last plan was given while detouring
   GridSearch detour_search_;
+  GridSearch grid_starts_;
   Vec2 look_spot_ = Vec2::Zero();
   bool known_walls_ = false;     // goal_distance == "known_walls"
   ObstacleMemory walls_;

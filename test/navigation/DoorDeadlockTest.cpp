@@ -11,7 +11,10 @@
 //   to drive to, and the robot turned on the spot until the stall rule gave it up: candidates are now tried in
 //   utility order until one has a way, and the component search trusts the local area for its own submaps;
 // - with every frontier near the robot given up at such doors, nothing was left to drive to and the robot turned on
-//   the spot for good: the frontiers given up are now tried again when none is left.
+//   the spot for good: the frontiers given up are now tried again when none is left;
+// - (W_d 1 / W_l 0.2) in a room it had explored, no roadmap edge led out through the door (though its cells were
+//   free), so no frontier was reached and the robot turned on the spot for good: when the first search finds
+//   nothing to drive to, a second starts from every node the robot reaches over the local map's free cells.
 // Ground truth: the episode reaches the goal without touching a wall.
 #include <gtest/gtest.h>
 
@@ -45,6 +48,6 @@ TEST_P(DoorDeadlock, HiTMapReachesTheRoomsGoalWithoutTouchingAWall) {
 
 INSTANTIATE_TEST_SUITE_P(Weights, DoorDeadlock,
                          ::testing::Values(std::make_tuple(0.4, 0.6), std::make_tuple(1.0, 0.4),
-                                           std::make_tuple(0.8, 0.6)));
+                                           std::make_tuple(0.8, 0.6), std::make_tuple(1.0, 0.2)));
 
 }  // namespace
