@@ -233,11 +233,11 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
   std::vector<std::uint8_t> is_start(nodes.size(), 0);
   for (const auto& s : starts) is_start[s.node] = 1;
   // Two passes. The second runs only when the first finds nothing to drive to (it would leave the robot turning on
-  // the spot): it starts the searches from every node the robot reaches over the local map's known free cells as
-  // well (Params: a grid path leads to each), because the roadmap may hold no edge out of where the robot stands
-  // though the cells do - a door two cells wide on the current map, which a frozen edge clipped and no live one
-  // threads. Without it the robot in a room whose door the roadmap lost turned there for good (an ablation rooms
-  // run, W_d 1 / W_l 0.2, `stuck` after 263 frames).
+  // the spot): it starts the searches from every node the robot reaches over the local map's strictly free cells as
+  // well (gridStarts: each at its grid distance, its path beginning with the grid path to it), because the roadmap
+  // may hold no edge out of where the robot stands though the cells do - a door two cells wide on the current map,
+  // which a frozen edge clipped and no live one threads. Without it the robot in a room whose door the roadmap lost
+  // turned there for good (an ablation rooms run, W_d 1 / W_l 0.2, `stuck` after 263 frames).
   std::vector<std::vector<Vec2>> start_legs;  // pass 2: per node, the grid path from the robot (empty: none)
   for (int pass = 0; pass < 2; ++pass) {
     if (pass == 1 && !gridStarts(occupancy, robot, nodes, starts, start_legs)) break;
