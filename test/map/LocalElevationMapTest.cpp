@@ -732,11 +732,11 @@ TEST(LocalElevationMap, MemoryIsConstantOverA100MetreDrive) {
   EXPECT_GT(expectMatchesTruth(map, w, 1e-3f, 1e-3f), 300);
 }
 
-// Walls whose faces lie on cell boundaries (x = +-1.3, +-2.1 on the window's 0.1 m cells), seen face-on from both
-// sides: with surface_side_m the faces' points are binned on the walls' side, so the floor cells in front keep the
-// floor and each wall starts at its face. (At 0 a hit at a face falls on either side as its rounding goes, and the
-// floor cell before the face takes the wall's top - here all 12: a door between two such faces reads two cells
-// narrower.)
+// Two walls whose faces lie on cell boundaries (x = 1.3 and x = -1.3 on the window's 0.1 m cells), each seen face-on
+// by the robot between them: with surface_side_m the faces' points are binned on the walls' side, so the floor cells
+// in front keep the floor and each wall starts at its face. (At 0 a hit at a face falls on either side as its rounding
+// goes, and the floor cell before the face takes the wall's top - here all 12: a door between two such faces reads two
+// cells narrower.)
 TEST(LocalElevationMap, FacesOnCellBoundariesStayOnTheWallsSide) {
   World w("faces", "test", -5.0, -5.0, 200, 200, 0.05);
   w.raiseRect(Vec2(1.7, 0.6), Vec2(0.8, 0.8), 0.0, 1.0f);    // x in [1.3, 2.1], y in [0.2, 1.0]
