@@ -238,9 +238,9 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
   // may hold no edge out of where the robot stands though the cells do - a door two cells wide on the current map,
   // which a frozen edge clipped and no live one threads. Without it the robot in a room whose door the roadmap lost
   // turned there for good (an ablation rooms run, W_d 1 / W_l 0.2, `stuck` after 263 frames).
-  std::vector<std::vector<Vec2>> start_legs;  // pass 2: per node, the grid path from the robot (empty: none)
+  std::vector<std::int64_t> grid_start_cells;  // pass 2: per node, the cell of a grid start (-1: not one)
   for (int pass = 0; pass < 2; ++pass) {
-    if (pass == 1 && !gridStarts(occupancy, robot, nodes, starts, start_legs)) break;
+    if (pass == 1 && !gridStarts(occupancy, robot, nodes, is_start, starts, grid_start_cells)) break;
     // The avoided places, except the start nodes (the robot is there already).
     const std::vector<std::uint8_t>* avoid = nullptr;
     if (!avoided_.empty() && avoided_.mask(nodes, avoid_mask_)) {
@@ -256,8 +256,10 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
       const auto ids = area.shortestPath(starts, target, nullptr, avoid);
       std::vector<Vec2> w;
       w.reserve(ids.size() + 2);
-      if (!ids.empty() && ids.front() < start_legs.size() && !start_legs[ids.front()].empty()) {
-        w = start_legs[ids.front()];  // a grid start (pass 2): the grid path to it first
+      if (!ids.empty() && ids.front() < grid_start_cells.size() && grid_start_cells[ids.front()] >= 0) {
+        // A grid start (pass 2): the grid path to its cell first, traced for the one path that begins there.
+        w = grid_starts_.pathTo(occupancy, map::FreeMask::Strict,
+                                static_cast<std::uint32_t>(grid_start_cells[ids.front()]));
       } else {
         w.push_back(robot);
         if (step_out_m > 0.0) w.push_back(from);
@@ -406,25 +408,21 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
 
 bool HiTMapPlanner::gridStarts(const map::OccupancyGrid& occupancy, const Vec2& robot,
                                const std::vector<topology::LocalAreaNode>& nodes,
-                               std::vector<topology::LocalArea::Start>& starts, std::vector<std::vector<Vec2>>& legs) {
+                               const std::vector<std::uint8_t>& is_start,
+                               std::vector<topology::LocalArea::Start>& starts, std::vector<std::int64_t>& cells) {
   if (!grid_starts_.distances(occupancy, map::FreeMask::Strict, robot, params_.start_radius_m)) return false;
   const std::vector<float>& d = grid_starts_.distanceField();
-  std::vector<std::uint8_t> started(nodes.size(), 0);
-  for (const auto& s : starts) started[s.node] = 1;
-  legs.assign(nodes.size(), {});
+  cells.assign(nodes.size(), -1);
   bool added = false;
   for (std::size_t n = 0; n < nodes.size(); ++n) {
     int ix = 0, iy = 0;
-    if (started[n] || !occupancy.grid.cellOf(nodes[n].position_O, ix, iy)) continue;
+    if (is_start[n] || !occupancy.grid.cellOf(nodes[n].position_O, ix, iy)) continue;
     const std::size_t cell = occupancy.grid.index(ix, iy);
     if (!std::isfinite(d[cell])) continue;
-    legs[n] = grid_starts_.pathTo(occupancy, map::FreeMask::Strict, static_cast<std::uint32_t>(cell));
-    if (legs[n].size() < 2) {
-      legs[n].clear();
-      continue;
-    }
-    starts.push_back(
-        {static_cast<std::uint32_t>(n), static_cast<double>(d[cell]) + (nodes[n].position_O - legs[n].back()).norm()});
+    cells[n] = static_cast<std::int64_t>(cell);
+    // The grid path to the cell ends at its centre; the node lies a straight step on.
+    starts.push_back({static_cast<std::uint32_t>(n),
+                      static_cast<double>(d[cell]) + (nodes[n].position_O - occupancy.grid.cellCenter(ix, iy)).norm()});
     added = true;
   }
   return added;

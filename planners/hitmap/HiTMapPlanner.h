@@ -165,12 +165,13 @@ class HiTMapPlanner : public ExplorationPlanner {
   // Params::detour_frames: replaces the path's start, up to its first waypoint detour_m on (or its last) that is
   // cautious-free, by a grid path on the cautious mask; false (path unchanged) when there is none.
   bool detourNearRobot(const map::OccupancyGrid& occupancy, std::vector<Vec2>& path);
-  // The second pass's starts (decide()): adds to starts every node not yet one whose cell the robot reaches over
-  // the strictly free cells, at the grid distance, and fills legs (per node: the grid path to its cell); false
-  // when none is added.
+  // The second pass's starts (decide()): adds to starts every node not a start yet (is_start) whose cell the robot
+  // reaches over the strictly free cells, at the grid distance, and sets cells[n] to that cell (-1 elsewhere): the
+  // grid path from the robot to it is traced from grid_starts_ only for the path that begins there. False when none
+  // is added.
   bool gridStarts(const map::OccupancyGrid& occupancy, const Vec2& robot,
-                  const std::vector<topology::LocalAreaNode>& nodes, std::vector<topology::LocalArea::Start>& starts,
-                  std::vector<std::vector<Vec2>>& legs);
+                  const std::vector<topology::LocalAreaNode>& nodes, const std::vector<std::uint8_t>& is_start,
+                  std::vector<topology::LocalArea::Start>& starts, std::vector<std::int64_t>& cells);
 
   Params params_;
   std::optional<Vec2> last_frontier_;
@@ -186,7 +187,7 @@ class HiTMapPlanner : public ExplorationPlanner {
   std::uint32_t detour_until_ = 0;  // plans begin with a grid path while frame < detour_until_
   bool detoured_ = false;           // the last plan was given while detouring
   GridSearch detour_search_;
-  GridSearch grid_starts_;
+  GridSearch grid_starts_;  // the second pass's distance field, valid for the rest of decide()
   Vec2 look_spot_ = Vec2::Zero();
   bool known_walls_ = false;     // goal_distance == "known_walls"
   ObstacleMemory walls_;
