@@ -43,17 +43,18 @@ namespace hitmap::planners {
 // inflated margin of an obstacle, or the map changed around it), the arc's first start_free_radius_m are not
 // checked, so that it can move out instead of being stranded; on free space every point is checked.
 //
-// Two rules for unseen space, off by default (each changes trajectories, and with them on 4 of the 176
-// conformance runs fail, README section Navigation):
-// - leave_hidden_margin: when the robot's cell is strictly but not cautiously free (a hidden cell turned up beside
-//   it after it arrived), its first start_free_radius_m are checked against the strict mask only, the arc must
-//   end cautious-free, and the path is not cut within them. Without it such a robot's path is cut at the robot,
-//   which reports Reached there until the planner plans elsewhere.
-// - keep_disc_off_unknown: the arc may not bring the disc (map.robot_radius_m over cell centres, or body_radius_m
-//   over cell squares) over an Unknown cell that it does not cover where the robot stands, gaps of at most three
-//   cells in the floor hits excepted.
-//   The cautious mask ignores Unknown cells no ray looked over, and a wall end beside the camera's field of view
-//   is such a cell until seen: a robot turning into a door past it hit the jamb (bug trap, goal box door).
+// Two rules for unseen space (README section Navigation):
+// - leave_hidden_margin (on by default since stop 25): when the robot's cell is strictly but not cautiously free (a
+//   hidden cell turned up beside it after it arrived), its first start_free_radius_m are checked against the strict
+//   mask only, the arc must end cautious-free, and the path is not cut within them. Without it such a robot's path
+//   is cut at the robot, which reports Reached there; a planner that plans the same path again stands for good
+//   (`frontier` in a `rooms` door whose jambs turned hidden, HiddenMarginTest).
+// - keep_disc_off_unknown (off: with both rules on, 4 of the 176 conformance runs failed at stop 22, and with it
+//   `frontier` ends `stuck` in slopes and in bug-trap and rooms layouts 2 at stop 25): the arc may not bring the disc
+//   (map.robot_radius_m over cell centres, or body_radius_m over cell squares) over an Unknown cell that it does not
+//   cover where the robot stands, gaps of at most three cells in the floor hits excepted. The cautious mask ignores
+//   Unknown cells no ray looked over, and a wall end beside the camera's field of view is such a cell until seen: a
+//   robot turning into a door past it hit the jamb (bug trap, goal box door).
 //
 // Life cycle: stateless apart from Params; compute() once per frame.
 class PurePursuitController {
@@ -72,8 +73,8 @@ class PurePursuitController {
     double near_radius_m = 0.0;      // the strict mask applies nearer than this; the cautious one beyond
     double blocked_turn_rps = 0.5;   // the least turn rate when blocked (to look around)
     bool cautious = true;            // false: the strict mask everywhere (no cut at unknown space)
-    // true: a robot inside the hidden cells' margin may leave it (class comment).
-    bool leave_hidden_margin = false;
+    // true: a robot inside the hidden cells' margin may leave it (class comment; false: the behaviour before stop 25).
+    bool leave_hidden_margin = true;
     // true: the disc along the arc covers no Unknown cell it does not cover where the robot stands (class comment).
     bool keep_disc_off_unknown = false;
     // The robot's body, a disc, for the two square tests (0: none; `hitmap navigate` sets the robot's radius). The

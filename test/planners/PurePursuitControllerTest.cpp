@@ -281,18 +281,19 @@ TEST(PurePursuitController, KeepsItsDiscOffAnUnseenDoorJamb) {
 TEST(PurePursuitController, LeavesTheHiddenCellsMarginItStandsIn) {
   // Hidden Unknown cells at x 1.0-1.3 (every Unknown cell is hidden here); the robot stands 0.3 m from their first
   // centre: strictly free, but inside their cautious margin (the radius 0.2 m plus a cell). It arrived on
-  // cautious-free cells before they turned up. With leave_hidden_margin a path leading away is followed, not cut at
-  // the robot.
+  // cautious-free cells before they turned up. With leave_hidden_margin (the default since stop 25) a path leading
+  // away is followed, not cut at the robot.
   const auto map =
       window([](int gx, int) { return gx >= 10 && gx <= 12 ? CellClass::Unknown : CellClass::Traversable; });
-  PurePursuitController::Params params;
-  params.leave_hidden_margin = true;
-  const PurePursuitController c(params);
+  ASSERT_TRUE(PurePursuitController::Params{}.leave_hidden_margin);
+  const PurePursuitController c(PurePursuitController::Params{});
   const Pose2 start(0.75, 0.05, M_PI);
   // Without the rule a robot whose own cell alone lies in the margin leaves it too: neither the cut nor the arcs judge
   // the robot's own cell on the cautious mask. One cell deeper in, the path is cut at the robot, which reports
   // Reached where it stands.
-  const PurePursuitController plain(PurePursuitController::Params{});
+  PurePursuitController::Params off;
+  off.leave_hidden_margin = false;
+  const PurePursuitController plain(off);
   const auto own_cell = plain.compute(start, {{0.75, 0.05}, {-1.5, 0.05}}, map);
   EXPECT_EQ(own_cell.status, Status::Following);
   EXPECT_FALSE(own_cell.cut);
