@@ -70,7 +70,7 @@ void bindParams(io::ParamTable& t, const std::string& prefix, BlockedSpots::Para
   HITMAP_PARAM(t, prefix, p, radius_m, "where the controller stopped the plan: the local map's cells this near that it "
                "does not show cautious-free become obstacles");
   HITMAP_PARAM(t, prefix, p, hold_frames, "frames such a spot lasts at most (it goes when the local map shows it free)");
-  HITMAP_PARAM(t, prefix, p, robot_keep_m, "cells this near the robot are never blocked");
+  HITMAP_PARAM(t, prefix, p, robot_keep_m, "cells this near the robot are never blocked (its own cell never is)");
 }
 
 void BlockedSpots::update(std::uint32_t frame, const ControlFeedback& fb, const map::OccupancyGrid* local) {
@@ -128,10 +128,12 @@ void BlockedSpots::paint(map::OccupancyGrid& grid, const Vec2& robot_O) const {
   const map::WindowGrid& g = grid.grid;
   if (g.size <= 0 || grid.free.size() != g.cellCount() || grid.classes.size() != g.cellCount()) return;
   const double keep2 = params_.robot_keep_m * params_.robot_keep_m;
+  int robot_ix = -1, robot_iy = -1;
+  g.cellOf(robot_O, robot_ix, robot_iy);
   for (const Spot& s : spots_)
     for (const Vec2& c : s.cells_O) {
       int ix = 0, iy = 0;
-      if ((c - robot_O).squaredNorm() <= keep2 || !g.cellOf(c, ix, iy)) continue;
+      if ((c - robot_O).squaredNorm() <= keep2 || !g.cellOf(c, ix, iy) || (ix == robot_ix && iy == robot_iy)) continue;
       const std::size_t i = g.index(ix, iy);
       grid.free[i] = grid.free_optimistic[i] = grid.free_cautious[i] = 0;
       grid.classes[i] = map::CellClass::NonTraversable;

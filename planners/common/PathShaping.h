@@ -58,7 +58,10 @@ class BlockedSpots {
   struct Params {
     double radius_m = 0.4;
     int hold_frames = 300;
-    double robot_keep_m = 0.15;  // cells this near the robot are never painted (its start cell)
+    // Cells this near the robot are never painted, nor ever the robot's own cell (its start). Until stop 25 0.15 m,
+    // the own cell alone meant: a robot at its cell's edge kept the neighbour cell whose corner the controller's cut
+    // clipped, and `frontier` stood in a rooms door for good (BlockedSpotsTest).
+    double robot_keep_m = 0.0;
   };
   struct Spot {
     Vec2 center_O = Vec2::Zero();
@@ -73,8 +76,8 @@ class BlockedSpots {
   // Drops the spots that expired or whose cells `local` (the shared local map; nullptr: none) now shows
   // cautious-free, then adds one when `feedback` says Reached at a cut (a spot at the same place is replaced).
   void update(std::uint32_t frame, const ControlFeedback& feedback, const map::OccupancyGrid* local);
-  // The cells holding a spot's points, except those within robot_keep_m of robot_O, become NonTraversable in
-  // `grid` (a planner's copy), free in no mask: no start cell is chosen across a spot either.
+  // The cells holding a spot's points, except robot_O's own and those within robot_keep_m of it, become NonTraversable
+  // in `grid` (a planner's copy), free in no mask: no start cell is chosen across a spot either.
   void paint(map::OccupancyGrid& grid, const Vec2& robot_O) const;
   // What a planner searches: `grid` itself while no spot is active, else a copy of it with the spots painted in
   // (kept here, its buffers reused; valid until the next call).

@@ -26,6 +26,7 @@ FrontierPlanner::FrontierPlanner(const Params& p) : params_(p), spots_(p.blocked
     throw Error("FrontierPlanner: progress_timeout_s must be > 0 (inf: never)");
   requireFinite(p.blacklist_radius_m, false, "blacklist_radius_m");
   requireFinite(p.near_target_m, false, "near_target_m");
+  requireFinite(p.stand_radius_m, false, "stand_radius_m");
   requireFinite(p.min_frontier_distance_m, false, "min_frontier_distance_m");
   requireFinite(p.start_radius_m, true, "start_radius_m");
   requireFinite(p.margin_m, false, "margin_m");
@@ -42,6 +43,8 @@ void bindParams(io::ParamTable& t, const std::string& prefix, FrontierPlanner::P
                io::ParamTable::NonFinite::AllowInfinity);
   HITMAP_PARAM(t, prefix, p, blacklist_radius_m, "frontier cells this near a blacklisted target are skipped");
   HITMAP_PARAM(t, prefix, p, near_target_m, "the controller stopping this near the target blacklists it");
+  HITMAP_PARAM(t, prefix, p, stand_radius_m,
+               "the robot standing this near one point for progress_timeout_s blacklists its target (0: off)");
   HITMAP_PARAM(t, prefix, p, min_frontier_distance_m, "frontier cells nearer (path distance) are not candidates");
   HITMAP_PARAM(t, prefix, p, start_radius_m, "a start cell this near when the robot's own cell is not known free");
   HITMAP_PARAM(t, prefix, p, margin_m, "costmap window margin around the known area, the robot and the goal");
@@ -60,7 +63,8 @@ void FrontierPlanner::clear() {
   times_ = {};
   blacklist_.clear();
   target_.reset();
-  best_distance_m_ = last_progress_s_ = 0.0;
+  stand_at_.reset();
+  best_distance_m_ = last_progress_s_ = stand_since_s_ = 0.0;
 }
 
 std::size_t FrontierPlanner::memoryBytes() const {
@@ -150,6 +154,15 @@ Plan FrontierPlanner::decide(const PlannerInput& in) {
       blacklist_.push_back(*target_);
       target_.reset();
     }
+  }
+  // Standing in one place, whichever targets the choice alternates between.
+  if (!stand_at_ || (robot - *stand_at_).norm() > params_.stand_radius_m) {
+    stand_at_ = robot;
+    stand_since_s_ = in.time_s;
+  } else if (params_.stand_radius_m > 0.0 && target_ && in.time_s - stand_since_s_ > params_.progress_timeout_s) {
+    blacklist_.push_back(*target_);
+    target_.reset();
+    stand_since_s_ = in.time_s;
   }
 
   // Paths clear of the inflated obstacles by clearance_cells first, on the costmap itself when there are none.

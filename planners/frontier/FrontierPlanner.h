@@ -25,7 +25,10 @@ namespace hitmap::planners {
 // the path to that nearest cell: mode "explore". A frontier target is blacklisted (its cells within
 // blacklist_radius_m stop being candidates) when the robot's path distance to it has not shrunk for
 // progress_timeout_s, or when the controller stopped near it (Reached at the end of a plan cut at unknown space, or
-// Blocked, within near_target_m): going there did not clear it.
+// Blocked, within near_target_m): going there did not clear it. Whatever the target, the robot standing within
+// stand_radius_m of one point for progress_timeout_s blacklists the target it has then: two targets the choice
+// alternates between each reset the other's progress (the robot turned from one to the other on a plateau's edge in
+// `slopes` layout 1 until the episode ended `stuck`).
 //
 // Where it differs from explore_lite:
 // - frontier cells are the free cells next to unknown ones (the costmap's wave-front detector), not the unknown
@@ -53,6 +56,7 @@ class FrontierPlanner : public ExplorationPlanner {
     double progress_timeout_s = 30.0;   // explore_lite default; inf: never blacklist for lack of progress
     double blacklist_radius_m = 0.5;    // explore_lite: 5 cells (of a 0.1 m grid)
     double near_target_m = 1.0;         // the controller stopping this near the target blacklists it
+    double stand_radius_m = 0.5;  // standing this near one point for progress_timeout_s blacklists the target (0: off)
     double min_frontier_distance_m = 1.0;  // frontier cells nearer (path distance) are not candidates
     double start_radius_m = 1.0;        // start cell this near when the robot's own cell is not known free
     double margin_m = 1.0;              // costmap window margin
@@ -109,6 +113,8 @@ class FrontierPlanner : public ExplorationPlanner {
   std::optional<Vec2> target_;  // the frontier target of the last step
   double best_distance_m_ = 0.0;   // the least path distance to it so far
   double last_progress_s_ = 0.0;   // when that distance last shrank (or the target changed)
+  std::optional<Vec2> stand_at_;   // where the robot has stood since stand_since_s_ (within stand_radius_m)
+  double stand_since_s_ = 0.0;
 };
 
 void bindParams(io::ParamTable& table, const std::string& prefix, FrontierPlanner::Params& p);

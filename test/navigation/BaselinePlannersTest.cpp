@@ -257,12 +257,16 @@ TEST(BaselinePlanners, BlockedSpotsBlockWhereTheControllerStoppedThePlan) {
   hitmap::map::OccupancyGrid painted = known;
   spots.paint(painted, robot);
   const auto& g = painted.grid;
+  int robot_ix = -1, robot_iy = -1;
+  ASSERT_TRUE(g.cellOf(robot, robot_ix, robot_iy));
   int blocked = 0;
   for (int iy = 0; iy < g.size; ++iy)
     for (int ix = 0; ix < g.size; ++ix) {
       const std::size_t i = g.index(ix, iy);
       const Vec2 c = g.cellCenter(ix, iy);
-      const bool taken = (c - center).norm() <= 0.4 && !local.free_cautious[i] && (c - robot).norm() > bp.robot_keep_m;
+      const bool own_cell = ix == robot_ix && iy == robot_iy;
+      const bool taken =
+          (c - center).norm() <= 0.4 && !local.free_cautious[i] && !own_cell && (c - robot).norm() > bp.robot_keep_m;
       SCOPED_TRACE(::testing::Message() << "cell " << ix << "," << iy);
       EXPECT_EQ(painted.free_optimistic[i] == 0, taken);
       EXPECT_EQ(painted.free[i] == 0, taken);
@@ -297,6 +301,46 @@ TEST(BaselinePlanners, BlockedSpotsBlockWhereTheControllerStoppedThePlan) {
 
   EXPECT_THROW(BlockedSpots({0.0, 5, 0.15}), hitmap::Error);
   EXPECT_THROW(BlockedSpots({0.3, 0, 0.15}), hitmap::Error);
+}
+
+// A robot at the edge of its cell, the next cell inside the hidden cells' margin: the controller cut the plan at
+// the robot, clipping that cell's corner. Only the robot's own cell is kept out of the spot (until stop 25 every cell
+// within 0.15 m, that one too: `frontier` then planned the same path again and stood in a rooms door for good).
+TEST(BaselinePlanners, BlockedSpotsKeepOnlyTheRobotsOwnCell) {
+  using hitmap::planners::BlockedSpots;
+  using hitmap::planners::ControlFeedback;
+  // 40 x 40 cells of 0.1 m; the local map hidden for x >= 1.5 m, so cells with centres from x = 1.25 m on are not
+  // cautious-free (within 0.27 + 0.1 m of the hidden cells' centres at 1.55 m); the planner's grid all free.
+  const auto known = hitmap::test::makeMap(40, 0.1, {0, 0}, [](int, int) { return CellClass::Traversable; });
+  const auto local = hitmap::test::makeMap(
+      40, 0.1, {0, 0}, [](int ix, int) { return ix < 15 ? CellClass::Traversable : CellClass::Unknown; });
+  const Vec2 robot(1.199, 2.05);  // in cell (11, 20), 0.051 m from the centre of cell (12, 20)
+  ASSERT_TRUE(local.isFree(robot, hitmap::map::FreeMask::Cautious));
+  ASSERT_FALSE(local.isFree(Vec2(1.25, 2.05), hitmap::map::FreeMask::Cautious));
+  ControlFeedback stopped;
+  stopped.status = ControlFeedback::Status::Reached;
+  stopped.cut = true;
+  stopped.cut_at_O = robot;
+  const auto paintedWith = [&](const BlockedSpots::Params& bp) {
+    BlockedSpots spots(bp);
+    spots.remember({robot, Vec2(3.5, 2.05)});
+    spots.update(1, stopped, &local);
+    hitmap::map::OccupancyGrid painted = known;
+    spots.paint(painted, robot);
+    return painted;
+  };
+  const auto g = known.grid;
+  const auto defaults = paintedWith(BlockedSpots::Params{});
+  EXPECT_EQ(BlockedSpots::Params{}.robot_keep_m, 0.0);
+  EXPECT_EQ(defaults.classes[g.index(12, 20)], CellClass::NonTraversable);
+  EXPECT_EQ(defaults.classes[g.index(11, 20)], CellClass::Traversable);  // the robot's own cell
+  EXPECT_TRUE(defaults.isFree(robot, hitmap::map::FreeMask::Strict));
+  // The old behaviour, as a parameter: robot_keep_m 0.15 keeps the next cell too.
+  BlockedSpots::Params keep;
+  keep.robot_keep_m = 0.15;
+  const auto old = paintedWith(keep);
+  EXPECT_EQ(old.classes[g.index(12, 20)], CellClass::Traversable);
+  EXPECT_EQ(old.classes[g.index(13, 20)], CellClass::NonTraversable);
 }
 
 // The baselines' path clearance: free cells within one 8-neighbour step of an inflated obstacle (or of the window's
@@ -357,6 +401,12 @@ TEST(BaselinePlanners, RefuseBadParamsNamingTheField) {
               p.progress_timeout_s = 0.0;
               FrontierPlanner x(p);
             }).find("FrontierPlanner: progress_timeout_s must be > 0"),
+            std::string::npos);
+  EXPECT_NE(errorOf([] {
+              FrontierPlanner::Params p;
+              p.stand_radius_m = -0.5;
+              FrontierPlanner x(p);
+            }).find("FrontierPlanner: stand_radius_m must be finite and >= 0"),
             std::string::npos);
   EXPECT_NE(errorOf([] {
               FrontierPlanner::Params p;

@@ -1,18 +1,22 @@
-// The controller's leave_hidden_margin rule (default since stop 25). `frontier` in `rooms` layout 2 drove into a
-// door whose jambs the camera had looked past: their Unknown cells beside the wall turned hidden, and the robot,
-// strictly free in the door, stood inside their cautious margin. Without the rule the controller cut every path at
-// the robot and reported Reached where it stood; the planner planned the same path again, and the episode ended
-// `stuck` at frame 1098 in the door, 4.3 m from the goal. With it the robot drives on out of the margin: the
-// episode runs to its frame limit (`frontier` explores every room before it knows the goal: 1500 frames are not
-// enough in this layout). Ground truth: the simulator's termination and collision count.
+// Two rules of stop 25, the controller's leave_hidden_margin (default on) and BlockedSpots keeping only the robot's
+// own cell (blocked.robot_keep_m, default 0; 0.15 m before). `frontier` in `rooms` layout 2 drove into a door whose
+// jambs the camera had looked past: their Unknown cells beside the wall turned hidden, and the robot, strictly free
+// in the door, stood inside their cautious margin. With neither rule the controller cut every path at the robot
+// and reported Reached where it stood; the spot BlockedSpots made kept the cell beside the robot free, the planner
+// planned the same path again, and the episode ended `stuck` at frame 1098 in the door, 4.3 m from the goal. The
+// controller's rule alone (or the spot's alone) gets the robot out of the margin: the episode runs to its frame
+// limit (`frontier` explores every room before it knows the goal). Ground truth: the simulator's termination (a
+// collision ends it too) and the metres driven.
 #include <gtest/gtest.h>
 
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <ostream>
+#include <string>
 
 #include "hitmap/navigation/NavigationAgent.h"
-#include "hitmap/planners/Registry.h"
+#include "hitmap/planners/frontier/FrontierPlanner.h"
 #include "hitmap/sim/Episode.h"
 #include "hitmap/world/WorldLoader.h"
 #include "support/NavigationConfig.h"
@@ -30,32 +34,54 @@ double drivenFrom(const hitmap::sim::EpisodeResult& r, int from) {
   return m;
 }
 
-hitmap::sim::EpisodeResult frontierInRoomsLayout2(bool leave_hidden_margin) {
+// (leave_hidden_margin, blocked.robot_keep_m) of a run, and whether it ends `stuck` in the door.
+struct Case {
+  bool leave_hidden_margin;
+  double robot_keep_m;
+  bool stands;
+};
+
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << "leave_hidden_margin " << c.leave_hidden_margin << ", robot_keep_m " << c.robot_keep_m;
+}
+
+class HiddenMargin : public ::testing::TestWithParam<Case> {};
+
+TEST_P(HiddenMargin, FrontierLeavesTheDoorWhoseJambsTurnedHidden) {
+  const Case c = GetParam();
+  SCOPED_TRACE(::testing::Message() << "frontier, scene:rooms?seed=2, seed " << kSeed << ", leave_hidden_margin "
+                                    << c.leave_hidden_margin << ", blocked.robot_keep_m " << c.robot_keep_m);
   const auto world = hitmap::world::loadWorld("scene:rooms?seed=2");
   auto config = hitmap::test::simAgentConfig();
-  config.controller.leave_hidden_margin = leave_hidden_margin;
-  hitmap::navigation::NavigationAgent agent(config, hitmap::planners::makePlanner("frontier"));
+  config.controller.leave_hidden_margin = c.leave_hidden_margin;
+  hitmap::planners::FrontierPlanner::Params fp;
+  fp.blocked.robot_keep_m = c.robot_keep_m;
+  hitmap::navigation::NavigationAgent agent(config, std::make_unique<hitmap::planners::FrontierPlanner>(fp));
   const auto& q = world.queries().front();
   hitmap::sim::EpisodeParams p;
   p.seed = kSeed;
   p.max_frames = kFrames;
-  return hitmap::sim::runEpisode(world, hitmap::Pose2(q.start.x(), q.start.y(), q.start_yaw), q.goal, agent, p);
+  const auto r = hitmap::sim::runEpisode(world, hitmap::Pose2(q.start.x(), q.start.y(), q.start_yaw), q.goal, agent, p);
+  if (c.stands) {
+    // The deadlock the rules guard against still happens without them (else the scene no longer tests them).
+    EXPECT_EQ(r.termination, hitmap::sim::Termination::Stuck)
+        << hitmap::sim::terminationName(r.termination) << " after " << r.frames << " frames";
+    EXPECT_LT(drivenFrom(r, kDoorFrame), 0.2);
+  } else {
+    EXPECT_EQ(r.termination, hitmap::sim::Termination::Timeout)  // not stuck, no collision
+        << hitmap::sim::terminationName(r.termination) << " after " << r.frames << " frames";
+    EXPECT_GT(drivenFrom(r, kDoorFrame), 5.0);
+  }
 }
 
-TEST(HiddenMargin, FrontierLeavesTheDoorWhoseJambsTurnedHidden) {
-  SCOPED_TRACE("frontier, scene:rooms?seed=2, seed 1");
-  ASSERT_TRUE(hitmap::test::simAgentConfig().controller.leave_hidden_margin);
-  const auto with_rule = frontierInRoomsLayout2(true);
-  EXPECT_EQ(with_rule.termination, hitmap::sim::Termination::Timeout)
-      << hitmap::sim::terminationName(with_rule.termination) << " after " << with_rule.frames << " frames";
-  EXPECT_EQ(with_rule.frames, kFrames);  // and no collision
-  EXPECT_GT(drivenFrom(with_rule, kDoorFrame), 5.0);
-  // The deadlock this guards against still happens without the rule (else the scene no longer tests it).
-  const auto without = frontierInRoomsLayout2(false);
-  EXPECT_EQ(without.termination, hitmap::sim::Termination::Stuck)
-      << hitmap::sim::terminationName(without.termination) << " after " << without.frames << " frames";
-  EXPECT_LT(without.frames, kFrames);
-  EXPECT_LT(drivenFrom(without, kDoorFrame), 0.2);
-}
+INSTANTIATE_TEST_SUITE_P(Rules, HiddenMargin,
+                         ::testing::Values(Case{true, 0.0, false},    // the defaults
+                                           Case{true, 0.15, false},   // the controller's rule alone
+                                           Case{false, 0.0, false},   // the spot's rule alone
+                                           Case{false, 0.15, true}),  // neither: the behaviour before stop 25
+                         [](const ::testing::TestParamInfo<Case>& param) {
+                           return std::string(param.param.leave_hidden_margin ? "Leave" : "Stay") +
+                                  (param.param.robot_keep_m > 0.0 ? "KeepNextCell" : "KeepOwnCell");
+                         });
 
 }  // namespace
