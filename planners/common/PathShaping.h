@@ -58,9 +58,9 @@ class BlockedSpots {
   struct Params {
     double radius_m = 0.4;
     int hold_frames = 300;
-    // Cells this near the robot are never painted, nor ever the robot's own cell (its start). Until stop 25 0.15 m,
-    // the own cell alone meant: a robot at its cell's edge kept the neighbour cell whose corner the controller's cut
-    // clipped, and `frontier` stood in a rooms door for good (BlockedSpotsTest).
+    // Cells this near the robot are never painted, nor ever the robot's own cell (its start). 0.15 m until stop 25:
+    // a robot at its cell's edge then kept the next cell too, whose corner the controller's cut had clipped, and
+    // `frontier` stood in a rooms door for good (BaselinePlanners.BlockedSpotsKeepOnlyTheRobotsOwnCell).
     double robot_keep_m = 0.0;
   };
   struct Spot {
