@@ -156,13 +156,15 @@ Plan FrontierPlanner::decide(const PlannerInput& in) {
     }
   }
   // Standing in one place, whichever targets the choice alternates between.
-  if (!stand_at_ || (robot - *stand_at_).norm() > params_.stand_radius_m) {
-    stand_at_ = robot;
-    stand_since_s_ = in.time_s;
-  } else if (params_.stand_radius_m > 0.0 && target_ && in.time_s - stand_since_s_ > params_.progress_timeout_s) {
-    blacklist_.push_back(*target_);
-    target_.reset();
-    stand_since_s_ = in.time_s;
+  if (params_.stand_radius_m > 0.0) {
+    if (!stand_at_ || (robot - *stand_at_).norm() > params_.stand_radius_m) {
+      stand_at_ = robot;
+      stand_since_s_ = in.time_s;
+    } else if (target_ && in.time_s - stand_since_s_ > params_.progress_timeout_s) {
+      blacklist_.push_back(*target_);
+      target_.reset();
+      stand_since_s_ = in.time_s;
+    }
   }
 
   // Paths clear of the inflated obstacles by clearance_cells first, on the costmap itself when there are none.

@@ -15,7 +15,6 @@
 #include <ostream>
 #include <string>
 
-#include "hitmap/navigation/NavigationAgent.h"
 #include "hitmap/planners/frontier/FrontierPlanner.h"
 #include "hitmap/sim/Episode.h"
 #include "hitmap/world/WorldLoader.h"
@@ -56,12 +55,8 @@ TEST_P(HiddenMargin, FrontierLeavesTheDoorWhoseJambsTurnedHidden) {
   config.controller.leave_hidden_margin = c.leave_hidden_margin;
   hitmap::planners::FrontierPlanner::Params fp;
   fp.blocked.robot_keep_m = c.robot_keep_m;
-  hitmap::navigation::NavigationAgent agent(config, std::make_unique<hitmap::planners::FrontierPlanner>(fp));
-  const auto& q = world.queries().front();
-  hitmap::sim::EpisodeParams p;
-  p.seed = kSeed;
-  p.max_frames = kFrames;
-  const auto r = hitmap::sim::runEpisode(world, hitmap::Pose2(q.start.x(), q.start.y(), q.start_yaw), q.goal, agent, p);
+  const auto r =
+      hitmap::test::runQuery(world, config, std::make_unique<hitmap::planners::FrontierPlanner>(fp), kSeed, kFrames);
   if (c.stands) {
     // The deadlock the rules guard against still happens without them (else the scene no longer tests them).
     EXPECT_EQ(r.termination, hitmap::sim::Termination::Stuck)
