@@ -5,11 +5,23 @@
 
 namespace hitmap::navigation {
 
+namespace {
+
+std::unique_ptr<planners::LocalController> makeController(const NavigationAgent::Params& p) {
+  if (p.controller_type == "pure_pursuit") return std::make_unique<planners::PurePursuitController>(p.controller);
+  if (p.controller_type == "rollout")
+    return std::make_unique<planners::TrajectoryRolloutController>(p.controller, p.rollout);
+  throw Error("NavigationAgent: controller.type '" + p.controller_type +
+              "' is not a controller (pure_pursuit, rollout)");
+}
+
+}  // namespace
+
 NavigationAgent::NavigationAgent(const Params& params, std::unique_ptr<planners::ExplorationPlanner> planner)
     : params_(params),
       map_(std::make_unique<HiTMap>(params.map)),
       planner_(std::move(planner)),
-      controller_(params.controller) {
+      controller_(makeController(params)) {
   if (!planner_) throw Error("NavigationAgent: no planner");
 }
 
@@ -38,15 +50,15 @@ sim::AgentCommand NavigationAgent::step(const sim::AgentInput& in) {
   planning_ms_ = t.elapsedMs();
 
   sim::AgentCommand cmd;
-  control_ = planners::PurePursuitController::Status::NoPath;
+  control_ = planners::LocalController::Status::NoPath;
   feedback_ = planners::ControlFeedback{};
   if (plan_.waypoints_O.empty()) {
     cmd.w_rps = params_.look_around_rps;
     return cmd;
   }
-  const auto c = controller_.compute(in.T_O_B, plan_.waypoints_O, map_->occupancy());
+  const auto c = controller_->compute(in.T_O_B, plan_.waypoints_O, map_->occupancy());
   control_ = c.status;
-  using S = planners::PurePursuitController::Status;
+  using S = planners::LocalController::Status;
   feedback_.status = c.status == S::Following ? planners::ControlFeedback::Status::Following
                      : c.status == S::Reached ? planners::ControlFeedback::Status::Reached
                      : c.status == S::Blocked ? planners::ControlFeedback::Status::Blocked

@@ -6,14 +6,16 @@
 
 #include "hitmap/hitmap/HiTMap.h"
 #include "hitmap/planners/ExplorationPlanner.h"
+#include "hitmap/planners/controller/LocalController.h"
 #include "hitmap/planners/controller/PurePursuitController.h"
+#include "hitmap/planners/controller/TrajectoryRolloutController.h"
 #include "hitmap/sim/Episode.h"
 
 namespace hitmap::navigation {
 
 // The robot's software for an episode (DESIGN 3): HiTMap's representation, an exploration planner and the
-// shared controller behind sim::Agent. Each frame: update the map, ask the planner, follow its waypoints;
-// with no plan, turn on the spot to look around.
+// shared local controller (controller_type) behind sim::Agent. Each frame: update the map, ask the planner, follow its
+// waypoints; with no plan, turn on the spot to look around.
 //
 // Lives above planners and sim (module `navigation`, cmake/layers.txt): it is the one place where the robot's
 // side meets the simulator's interface.
@@ -28,7 +30,12 @@ class NavigationAgent : public sim::Agent {
       m.mapper.footprint_ground_radius_m = 0.2;  // the robot's disc (DESIGN 5.2)
       return m;
     }();
+    // The local controller: "pure_pursuit" (PurePursuitController, the default) or "rollout"
+    // (TrajectoryRolloutController, the TrajectoryPlannerROS-style sampler; it judges its rollouts with
+    // `controller`'s limits and unseen-space rules).
+    std::string controller_type = "pure_pursuit";
     planners::PurePursuitController::Params controller;
+    planners::TrajectoryRolloutController::Params rollout;
     double look_around_rps = 0.9;  // turn rate when the planner has nothing
     // The goal is given in the world, which is submap 0's frame: on, it moves with submap 0's anchor when a loop
     // correction moves that anchor in O; off, it stays where the odometry frame put it at the start. Off by
@@ -47,16 +54,16 @@ class NavigationAgent : public sim::Agent {
   HiTMap& map() { return *map_; }
   const planners::Plan& lastPlan() const { return plan_; }
   double planningMs() const { return planning_ms_; }  // the last step's planner time
-  planners::PurePursuitController::Status lastControl() const { return control_; }
+  planners::LocalController::Status lastControl() const { return control_; }
 
  private:
   Params params_;
   std::unique_ptr<HiTMap> map_;
   std::unique_ptr<planners::ExplorationPlanner> planner_;
-  planners::PurePursuitController controller_;
+  std::unique_ptr<planners::LocalController> controller_;
   planners::Plan plan_;
   double planning_ms_ = 0.0;
-  planners::PurePursuitController::Status control_ = planners::PurePursuitController::Status::NoPath;
+  planners::LocalController::Status control_ = planners::LocalController::Status::NoPath;
   planners::ControlFeedback feedback_;
   std::optional<Pose2> first_anchor_O_;  // submap 0's anchor in O when it was made
 };

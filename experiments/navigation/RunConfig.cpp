@@ -64,6 +64,22 @@ RunConfigBinding::RunConfigBinding(io::ParamTable& t, RunConfig& c) : sensor_(c.
                "the robot's disc for the square tests (keep_disc_off_unknown, keep_body_off_obstacles)");
   HITMAP_PARAM(t, ctl, pc, keep_body_off_obstacles,
                "the arc keeps the body off the obstacle cells' squares, not only the centre off the mask");
+  t.addChoice("controller.type", &c.agent.controller_type, {"pure_pursuit", "rollout"},
+              "local controller: pure pursuit, or TrajectoryPlannerROS-style rollouts (controller.rollout.*)");
+  auto& ro = c.agent.rollout;
+  const std::string rol = "controller.rollout";
+  HITMAP_PARAM(t, rol, ro, sim_time_s, "each sampled (v, w) is rolled out this long");
+  HITMAP_PARAM(t, rol, ro, vx_samples, "forward speeds sampled, from min_vel_x_mps to controller.max_linear_mps");
+  HITMAP_PARAM(t, rol, ro, vtheta_samples, "turn rates sampled over [-max, max] (and 0)");
+  HITMAP_PARAM(t, rol, ro, min_vel_x_mps, "slowest forward speed sampled");
+  HITMAP_PARAM(t, rol, ro, min_in_place_vel_theta_rps, "slowest turn on the spot");
+  HITMAP_PARAM(t, rol, ro, pdist_scale, "weight of the end cell's grid distance to the path");
+  HITMAP_PARAM(t, rol, ro, gdist_scale, "weight of the end cell's grid distance to the local goal");
+  HITMAP_PARAM(t, rol, ro, occdist_scale, "weight of the highest inflated obstacle cost along the rollout");
+  HITMAP_PARAM(t, rol, ro, heading_samples, "headings a turn on the spot may aim at (the best forward rollout's)");
+  HITMAP_PARAM(t, rol, ro, escape_vel_mps, "speed backing up when nothing is free (<= 0; 0: never back up)");
+  HITMAP_PARAM(t, rol, ro, inflation_radius_m, "obstacle cost reaches this far (costmap_2d inflation_radius)");
+  HITMAP_PARAM(t, rol, ro, cost_scaling_factor, "decay of the obstacle cost (costmap_2d cost_scaling_factor)");
   HITMAP_PARAM(t, ctl, c.agent, look_around_rps, "turn rate when the planner has no plan (NavigationAgent)");
   HITMAP_PARAM(t, ctl, c.agent, goal_follows_corrections,
                "the goal moves with submap 0's anchor when loop corrections move it (NavigationAgent)");

@@ -5,6 +5,7 @@
 #include "hitmap/common/Pose2.h"
 #include "hitmap/common/Types.h"
 #include "hitmap/map/OccupancyGrid.h"
+#include "hitmap/planners/controller/LocalController.h"
 
 namespace hitmap::planners {
 
@@ -57,7 +58,7 @@ namespace hitmap::planners {
 //   robot turning into a door past it hit the jamb (bug trap, goal box door).
 //
 // Life cycle: stateless apart from Params; compute() once per frame.
-class PurePursuitController {
+class PurePursuitController : public LocalController {
  public:
   struct Params {
     double max_linear_mps = 0.26;  // DESIGN 5.2 robot limits
@@ -89,22 +90,12 @@ class PurePursuitController {
     bool keep_body_off_obstacles = false;
   };
 
-  enum class Status { Following, Reached, Blocked, NoPath };
-
-  struct Command {
-    double v_mps = 0.0;
-    double w_rps = 0.0;
-    Status status = Status::NoPath;
-    bool cut = false;  // the path was cut at unknown space (Reached then means: as far as the map allows)
-    Vec2 cut_at_O = Vec2::Zero();
-  };
-
   // Throws hitmap::Error naming the first invalid parameter.
   explicit PurePursuitController(const Params& params);
 
   const Params& params() const { return params_; }
 
-  Command compute(const Pose2& T_O_B, const std::vector<Vec2>& path_O, const map::OccupancyGrid& map) const;
+  Command compute(const Pose2& T_O_B, const std::vector<Vec2>& path_O, const map::OccupancyGrid& map) const override;
 
   // True when the robot's centre stays on free cells along the arc (v, w) for duration_s from T_O_B (see the
   // class comment for a start inside the inflated margin).

@@ -107,7 +107,9 @@ TEST_P(Conformance, NeverCollidesAndTheRequiredPlannersReachEveryReachableGoal) 
     path = hitmap::test::sharedData(uri);
   }
   const auto world = hitmap::world::loadWorld(path);
-  const auto config = hitmap::test::simAgentConfig();
+  auto config = hitmap::test::simAgentConfig();
+  // HITMAP_CONFORMANCE_CONTROLLER=rollout runs the matrix behind the TrajectoryPlannerROS-style local controller.
+  if (const char* controller = std::getenv("HITMAP_CONFORMANCE_CONTROLLER")) config.controller_type = controller;
   const double radius_m = config.map.mapper.inflation.robot_radius_m;
   const Query q = queryFor(world, seed, radius_m);
   // Budget: ten times the frames of a straight drive along the optimal route at full speed, at least 2500 (a
