@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "hitmap/common/Error.h"
+#include "support/ControllerDrive.h"
 #include "support/OccupancyMaps.h"
 
 using hitmap::Pose2;
@@ -27,31 +28,11 @@ hitmap::map::OccupancyGrid window(F classOf) {
   return hitmap::test::makeMap(70, kRes, Vec2i(-25, -25), classOf);
 }
 
-struct Episode {
-  std::vector<Pose2> poses;
-  Status last = Status::NoPath;
-  bool cut = false;  // the last command's path was cut before space the map cannot vouch for
-  Vec2 cut_at = Vec2::Zero();
-  int frames = 0;
-};
-
-// Runs the controller frame by frame on exact arcs until it reports Reached (or max_frames).
-Episode drive(const PurePursuitController& c, Pose2 pose, const std::vector<Vec2>& path,
-              const hitmap::map::OccupancyGrid& map, int max_frames) {
-  Episode e;
-  e.poses.push_back(pose);
-  for (; e.frames < max_frames; ++e.frames) {
-    const auto cmd = c.compute(pose, path, map);
-    e.last = cmd.status;
-    e.cut = cmd.cut;
-    e.cut_at = cmd.cut_at_O;
-    if (cmd.status == Status::Reached) break;
-    EXPECT_LE(std::abs(cmd.v_mps), c.params().max_linear_mps + 1e-12);
-    EXPECT_LE(std::abs(cmd.w_rps), c.params().max_angular_rps + 1e-12);
-    pose = hitmap::planners::driveArc(pose, cmd.v_mps, cmd.w_rps, kFrameS);
-    e.poses.push_back(pose);
-  }
-  return e;
+// The controller driven frame by frame, its limits checked on every command.
+hitmap::test::ControllerDrive drive(const PurePursuitController& c, Pose2 pose, const std::vector<Vec2>& path,
+                                    const hitmap::map::OccupancyGrid& map, int max_frames) {
+  return hitmap::test::drive(c, pose, path, map, max_frames, c.params().max_linear_mps, c.params().max_angular_rps,
+                             kFrameS);
 }
 
 }  // namespace
@@ -59,7 +40,7 @@ Episode drive(const PurePursuitController& c, Pose2 pose, const std::vector<Vec2
 TEST(PurePursuitController, FollowsAStraightPathToItsEndAtFullSpeed) {
   const auto map = window([](int, int) { return CellClass::Traversable; });
   const PurePursuitController c(PurePursuitController::Params{});
-  const Episode e = drive(c, Pose2(0.0, 0.0, 0.0), {{0.0, 0.0}, {3.0, 0.0}}, map, 100);
+  const hitmap::test::ControllerDrive e = drive(c, Pose2(0.0, 0.0, 0.0), {{0.0, 0.0}, {3.0, 0.0}}, map, 100);
   ASSERT_EQ(e.last, Status::Reached);
   EXPECT_LT((e.poses.back().translation() - Vec2(3.0, 0.0)).norm(), c.params().goal_tolerance_m + 1e-9);
   // 3 m at 0.26 m/s in 0.5 s frames: 23 frames, plus a few to slow down for the goal.
@@ -75,7 +56,8 @@ TEST(PurePursuitController, TakesACorridorCornerWithoutLeavingFreeSpace) {
     return east || north ? CellClass::Traversable : CellClass::NonTraversable;
   });
   const PurePursuitController c(PurePursuitController::Params{});
-  const Episode e = drive(c, Pose2(0.0, 0.0, 0.0), {{0.0, 0.0}, {2.5, 0.0}, {2.5, 3.0}}, map, 200);
+  const hitmap::test::ControllerDrive e =
+      drive(c, Pose2(0.0, 0.0, 0.0), {{0.0, 0.0}, {2.5, 0.0}, {2.5, 3.0}}, map, 200);
   ASSERT_EQ(e.last, Status::Reached) << "after " << e.frames << " frames";
   for (const Pose2& p : e.poses) {
     // Every frame's pose keeps the robot's centre on free cells (the arcs between were checked by the controller).
@@ -98,7 +80,7 @@ TEST(PurePursuitController, FollowsAPathThatBendsWithinTheLookaheadInsteadOfTurn
   const auto first = c.compute(Pose2(0.05, 0.05, M_PI / 2), path, map);
   EXPECT_EQ(first.status, Status::Following);
   EXPECT_GT(first.v_mps, 0.0);  // drives to the bend rather than turning on the spot
-  const Episode e = drive(c, Pose2(0.05, 0.05, M_PI / 2), path, map, 60);
+  const hitmap::test::ControllerDrive e = drive(c, Pose2(0.05, 0.05, M_PI / 2), path, map, 60);
   ASSERT_EQ(e.last, Status::Reached) << "after " << e.frames << " frames";
   EXPECT_FALSE(e.cut);
   for (const Pose2& p : e.poses) EXPECT_TRUE(map.isFree(p.translation())) << p.x << ", " << p.y;
@@ -111,7 +93,7 @@ TEST(PurePursuitController, TurnsOnTheSpotWhenThePathIsBehind) {
   EXPECT_EQ(cmd.status, Status::Following);
   EXPECT_EQ(cmd.v_mps, 0.0);
   EXPECT_DOUBLE_EQ(std::abs(cmd.w_rps), c.params().max_angular_rps);
-  const Episode e = drive(c, Pose2(0.0, 0.0, 0.0), {{0.0, 0.0}, {-2.0, 0.1}}, map, 100);
+  const hitmap::test::ControllerDrive e = drive(c, Pose2(0.0, 0.0, 0.0), {{0.0, 0.0}, {-2.0, 0.1}}, map, 100);
   EXPECT_EQ(e.last, Status::Reached);
 }
 
@@ -120,7 +102,7 @@ TEST(PurePursuitController, CutsAPathThroughAnObstacleAndStopsShortOfIt) {
   // leaves free space (the inflated wall), drives to the cut and reports Reached with `cut` set.
   const auto map = window([](int gx, int) { return gx == 10 ? CellClass::NonTraversable : CellClass::Traversable; });
   const PurePursuitController c(PurePursuitController::Params{});
-  const Episode e = drive(c, Pose2(0.0, 0.0, 0.0), {{0.0, 0.0}, {3.0, 0.0}}, map, 40);
+  const hitmap::test::ControllerDrive e = drive(c, Pose2(0.0, 0.0, 0.0), {{0.0, 0.0}, {3.0, 0.0}}, map, 40);
   EXPECT_EQ(e.last, Status::Reached);
   EXPECT_TRUE(e.cut);
   // The cut lies before the wall's inflated margin (the wall cell starts at 1.0 m, the robot radius is 0.2 m).
@@ -137,7 +119,7 @@ TEST(PurePursuitController, RefusesToDriveIntoAnObstacleAndSaysBlockedWithoutCut
   PurePursuitController::Params params;
   params.cautious = false;
   const PurePursuitController c(params);
-  const Episode e = drive(c, Pose2(0.0, 0.0, 0.0), {{0.0, 0.0}, {3.0, 0.0}}, map, 40);
+  const hitmap::test::ControllerDrive e = drive(c, Pose2(0.0, 0.0, 0.0), {{0.0, 0.0}, {3.0, 0.0}}, map, 40);
   EXPECT_EQ(e.last, Status::Blocked);
   for (const Pose2& p : e.poses) EXPECT_TRUE(map.isFree(p.translation())) << p.x;
   // It stops short of the inflated wall (0.2 m radius + the checked horizon), not in it.
@@ -154,7 +136,7 @@ TEST(PurePursuitController, LeavesTheInflatedMarginItStoppedIn) {
   const auto cmd = c.compute(start, {{0.85, 0.0}, {-1.5, 0.0}}, map);
   EXPECT_EQ(cmd.status, Status::Following);
   EXPECT_GT(cmd.v_mps, 0.0);
-  const Episode e = drive(c, start, {{0.85, 0.0}, {-1.5, 0.0}}, map, 100);
+  const hitmap::test::ControllerDrive e = drive(c, start, {{0.85, 0.0}, {-1.5, 0.0}}, map, 100);
   EXPECT_EQ(e.last, Status::Reached);
   // Towards the wall it would not move: the first step into the margin's far side is checked.
   const auto towards = c.compute(Pose2(0.7, 0.0, 0.0), {{0.7, 0.0}, {3.0, 0.0}}, map);
@@ -319,7 +301,7 @@ TEST(PurePursuitController, LeavesTheHiddenCellsMarginItStandsIn) {
   EXPECT_LT(pose.x, -1.5 + c.params().goal_tolerance_m + 1e-9);
   // Towards the hidden cells it does not creep: an arc must end out of the margin, and no arc brings the disc
   // (0.2 m over cell centres) over a hidden cell.
-  const Episode towards = drive(c, Pose2(0.75, 0.05, 0.0), {{0.75, 0.05}, {3.0, 0.05}}, map, 20);
+  const hitmap::test::ControllerDrive towards = drive(c, Pose2(0.75, 0.05, 0.0), {{0.75, 0.05}, {3.0, 0.05}}, map, 20);
   for (const Pose2& p : towards.poses) EXPECT_LT(p.x, 1.05 - 0.2) << p.x << ", " << p.y;
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "hitmap/common/Error.h"
+#include "support/ControllerDrive.h"
 #include "support/OccupancyMaps.h"
 
 using hitmap::Pose2;
@@ -31,31 +32,12 @@ TrajectoryRolloutController defaultController() {
   return TrajectoryRolloutController(PurePursuitController::Params{}, TrajectoryRolloutController::Params{});
 }
 
-struct Drive {
-  std::vector<Pose2> poses;
-  Status last = Status::NoPath;
-  bool cut = false;
-  Vec2 cut_at = Vec2::Zero();
-  int frames = 0;
-};
+using Drive = hitmap::test::ControllerDrive;
 
-// Runs the controller frame by frame on exact arcs until it reports Reached (or max_frames).
 Drive drive(const TrajectoryRolloutController& c, Pose2 pose, const std::vector<Vec2>& path,
             const hitmap::map::OccupancyGrid& map, int max_frames) {
-  Drive r;
-  r.poses.push_back(pose);
-  for (; r.frames < max_frames; ++r.frames) {
-    const auto cmd = c.compute(pose, path, map);
-    r.last = cmd.status;
-    r.cut = cmd.cut;
-    r.cut_at = cmd.cut_at_O;
-    if (cmd.status == Status::Reached) break;
-    EXPECT_LE(std::abs(cmd.v_mps), PurePursuitController::Params{}.max_linear_mps + 1e-12);
-    EXPECT_LE(std::abs(cmd.w_rps), PurePursuitController::Params{}.max_angular_rps + 1e-12);
-    pose = hitmap::planners::driveArc(pose, cmd.v_mps, cmd.w_rps, kFrameS);
-    r.poses.push_back(pose);
-  }
-  return r;
+  const PurePursuitController::Params limits;
+  return hitmap::test::drive(c, pose, path, map, max_frames, limits.max_linear_mps, limits.max_angular_rps, kFrameS);
 }
 
 const auto kOpen = [](int, int) { return CellClass::Traversable; };
