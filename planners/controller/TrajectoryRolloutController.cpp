@@ -160,35 +160,40 @@ LocalController::Command TrajectoryRolloutController::compute(const Pose2& T_O_B
   const std::vector<int> path_dist = gridDistances(g, passable, path_cells);
   const std::vector<int> goal_dist = gridDistances(g, passable, {local_goal});
 
-  // The score of a rollout (v, w) from `from`; negative: it collides, or ends where the distance fields do not reach.
-  const auto score = [&](const Pose2& from, double v, double w) {
-    if (!checks_.arcIsFree(from, v, w, params_.sim_time_s, map)) return -1.0;
+  // The score of a rollout (v, w) from `from`; negative: it collides, or ends where the distance fields do not
+  // reach. A rollout whose distance terms alone reach `bound` cannot win: its score is returned unchecked (the
+  // collision check and the obstacle cost are most of the work).
+  const auto score = [&](const Pose2& from, double v, double w, double bound) {
     int ix = 0, iy = 0;
     if (!g.cellOf(driveArc(from, v, w, params_.sim_time_s).translation(), ix, iy)) return -1.0;
     const std::size_t end = g.index(ix, iy);
     if (path_dist[end] == kUnreachable || goal_dist[end] == kUnreachable) return -1.0;
+    const double distances = params_.pdist_scale * path_dist[end] + params_.gdist_scale * goal_dist[end];
+    if (distances >= bound) return distances;
+    if (!checks_.arcIsFree(from, v, w, params_.sim_time_s, map)) return -1.0;
     double occ = 0.0;
     const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(v) * params_.sim_time_s / limits.check_step_m)));
     for (int i = 0; i <= steps; ++i)
       occ = std::max(occ, occupancyCost(map, driveArc(from, v, w, params_.sim_time_s * i / steps).translation()));
-    return params_.pdist_scale * path_dist[end] + params_.gdist_scale * goal_dist[end] + params_.occdist_scale * occ;
+    return distances + params_.occdist_scale * occ;
   };
 
   // The cheapest forward rollout from `from`: vx from min_vel_x_mps to the speed limit, w over vtheta_samples from
-  // -w_max to w_max, and straight on (base_local_planner samples w = 0 first); cost < 0: none is free.
+  // -w_max to w_max, and straight on (base_local_planner samples w = 0 first); cost < 0: none is free, or (with a
+  // finite bound) none costs less than `bound`.
   struct Rollout {
     double cost = -1.0, v = 0.0, w = 0.0;
   };
   const double v_max = limits.max_linear_mps;
-  const auto bestForward = [&](const Pose2& from) {
+  const auto bestForward = [&](const Pose2& from, double bound) {
     Rollout best;
     for (int i = 0; i < params_.vx_samples; ++i) {
       const double v = params_.vx_samples == 1
                            ? v_max
                            : params_.min_vel_x_mps + (v_max - params_.min_vel_x_mps) * i / (params_.vx_samples - 1);
       const auto consider = [&](double w) {
-        const double s = score(from, v, w);
-        if (s >= 0.0 && (best.cost < 0.0 || s < best.cost)) best = {s, v, w};
+        const double s = score(from, v, w, best.cost < 0.0 ? bound : std::min(bound, best.cost));
+        if (s >= 0.0 && s < bound && (best.cost < 0.0 || s < best.cost)) best = {s, v, w};
       };
       consider(0.0);
       for (int k = 0; k < params_.vtheta_samples; ++k)
@@ -196,7 +201,8 @@ LocalController::Command TrajectoryRolloutController::compute(const Pose2& T_O_B
     }
     return best;
   };
-  const Rollout forward = bestForward(T_O_B);
+  constexpr double kNoBound = std::numeric_limits<double>::infinity();
+  const Rollout forward = bestForward(T_O_B, kNoBound);
   const bool forward_free = forward.cost >= 0.0;
 
   // Turning on the spot costs what standing costs; it replaces the forward rollout when that costs no less (a slow
@@ -219,7 +225,7 @@ LocalController::Command TrajectoryRolloutController::compute(const Pose2& T_O_B
     bool found = false;
     for (int k = 0; k < params_.heading_samples; ++k) {
       const double diff = wrapAngle(k * step - T_O_B.yaw);
-      const Rollout r = bestForward(Pose2(robot.x(), robot.y(), T_O_B.yaw + diff));
+      const Rollout r = bestForward(Pose2(robot.x(), robot.y(), T_O_B.yaw + diff), target_cost + 1e-9);
       const bool better =
           r.cost >= 0.0 &&
           (r.cost < target_cost - 1e-9 || (found && r.cost < target_cost + 1e-9 && std::abs(diff) < std::abs(turn_by)));
