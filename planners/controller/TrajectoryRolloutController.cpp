@@ -111,11 +111,16 @@ LocalController::Command TrajectoryRolloutController::compute(const Pose2& T_O_B
   // a robot standing in a margin may leave over (PurePursuitController's start_free_radius_m).
   const map::WindowGrid& g = map.grid;
   std::vector<std::uint8_t> passable = map.free;
-  for (std::size_t i = 0; i < passable.size(); ++i)
-    if (!passable[i] && map.classes[i] == map::CellClass::Traversable &&
-        (g.cellCenter(static_cast<int>(i % g.size), static_cast<int>(i / g.size)) - robot).norm() <=
-            limits.start_free_radius_m + g.resolution_m)
-      passable[i] = 1;
+  const double leave_m = limits.start_free_radius_m + g.resolution_m;
+  const int reach = static_cast<int>(std::ceil(leave_m / g.resolution_m)) + 1;
+  int robot_x = 0, robot_y = 0;
+  const bool robot_inside = g.cellOf(robot, robot_x, robot_y);
+  for (int iy = std::max(0, robot_y - reach); robot_inside && iy <= std::min(g.size - 1, robot_y + reach); ++iy)
+    for (int ix = std::max(0, robot_x - reach); ix <= std::min(g.size - 1, robot_x + reach); ++ix) {
+      const std::size_t i = g.index(ix, iy);
+      if (map.classes[i] == map::CellClass::Traversable && (g.cellCenter(ix, iy) - robot).norm() <= leave_m)
+        passable[i] = 1;
+    }
 
   // The path from its point nearest the robot on (base_local_planner prunes the plan behind the robot), sampled
   // every half cell while it stays in the window: its passable cells seed path_dist, the last sample is the
@@ -160,16 +165,20 @@ LocalController::Command TrajectoryRolloutController::compute(const Pose2& T_O_B
   const std::vector<int> path_dist = gridDistances(g, passable, path_cells);
   const std::vector<int> goal_dist = gridDistances(g, passable, {local_goal});
 
+  // The distance terms of a rollout ending in cell `end`; negative where the distance fields do not reach.
+  const auto distanceTerms = [&](std::size_t end) {
+    if (path_dist[end] == kUnreachable || goal_dist[end] == kUnreachable) return -1.0;
+    return params_.pdist_scale * path_dist[end] + params_.gdist_scale * goal_dist[end];
+  };
+
   // The score of a rollout (v, w) from `from`; negative: it collides, or ends where the distance fields do not
   // reach. A rollout whose distance terms alone reach `bound` cannot win: its score is returned unchecked (the
   // collision check and the obstacle cost are most of the work).
   const auto score = [&](const Pose2& from, double v, double w, double bound) {
     int ix = 0, iy = 0;
     if (!g.cellOf(driveArc(from, v, w, params_.sim_time_s).translation(), ix, iy)) return -1.0;
-    const std::size_t end = g.index(ix, iy);
-    if (path_dist[end] == kUnreachable || goal_dist[end] == kUnreachable) return -1.0;
-    const double distances = params_.pdist_scale * path_dist[end] + params_.gdist_scale * goal_dist[end];
-    if (distances >= bound) return distances;
+    const double distances = distanceTerms(g.index(ix, iy));
+    if (distances < 0.0 || distances >= bound) return distances;
     if (!checks_.arcIsFree(from, v, w, params_.sim_time_s, map)) return -1.0;
     double occ = 0.0;
     const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(v) * params_.sim_time_s / limits.check_step_m)));
@@ -212,13 +221,9 @@ LocalController::Command TrajectoryRolloutController::compute(const Pose2& T_O_B
   // base_local_planner instead lets the goal distance of a point ahead of the turned robot choose the way, holding
   // the choice with flags over frames; stateless, that rocked the robot between two headings in a door. The target
   // depends on where the robot stands, not on its heading, so a turn goes on the same way until the robot faces it.
-  int here_x = 0, here_y = 0;
-  const bool here_known = g.cellOf(robot, here_x, here_y) && path_dist[g.index(here_x, here_y)] != kUnreachable &&
-                          goal_dist[g.index(here_x, here_y)] != kUnreachable;
-  const double standing_cost = here_known ? params_.pdist_scale * path_dist[g.index(here_x, here_y)] +
-                                                params_.gdist_scale * goal_dist[g.index(here_x, here_y)] +
-                                                params_.occdist_scale * occupancyCost(map, robot)
-                                          : -1.0;
+  const double standing_distances = robot_inside ? distanceTerms(g.index(robot_x, robot_y)) : -1.0;
+  const double standing_cost =
+      standing_distances >= 0.0 ? standing_distances + params_.occdist_scale * occupancyCost(map, robot) : -1.0;
   if (standing_cost >= 0.0 && (!forward_free || standing_cost <= forward.cost)) {
     const double step = 2.0 * M_PI / params_.heading_samples;
     double target_cost = standing_cost, turn_by = 0.0;

@@ -22,11 +22,7 @@ namespace {
 
 constexpr double kRes = 0.1, kFrameS = 0.5;  // the episode's frame period (DESIGN 5.2)
 
-// A window [-2.5, 4.5)^2 m in O; classOf(gx, gy) on global cells.
-template <typename F>
-hitmap::map::OccupancyGrid window(F classOf) {
-  return hitmap::test::makeMap(70, kRes, Vec2i(-25, -25), classOf);
-}
+using hitmap::test::controllerWindow;
 
 // The controller driven frame by frame, its limits checked on every command.
 hitmap::test::ControllerDrive drive(const PurePursuitController& c, Pose2 pose, const std::vector<Vec2>& path,
@@ -38,7 +34,7 @@ hitmap::test::ControllerDrive drive(const PurePursuitController& c, Pose2 pose, 
 }  // namespace
 
 TEST(PurePursuitController, FollowsAStraightPathToItsEndAtFullSpeed) {
-  const auto map = window([](int, int) { return CellClass::Traversable; });
+  const auto map = controllerWindow([](int, int) { return CellClass::Traversable; });
   const PurePursuitController c(PurePursuitController::Params{});
   const hitmap::test::ControllerDrive e = drive(c, Pose2(0.0, 0.0, 0.0), {{0.0, 0.0}, {3.0, 0.0}}, map, 100);
   ASSERT_EQ(e.last, Status::Reached);
@@ -50,7 +46,7 @@ TEST(PurePursuitController, FollowsAStraightPathToItsEndAtFullSpeed) {
 
 TEST(PurePursuitController, TakesACorridorCornerWithoutLeavingFreeSpace) {
   // An L-shaped corridor 1.2 m wide: east along y = 0, then north along x = 2.5; walls everywhere else.
-  const auto map = window([](int gx, int gy) {
+  const auto map = controllerWindow([](int gx, int gy) {
     const bool east = gy >= -6 && gy < 6 && gx >= -20 && gx < 31;
     const bool north = gx >= 19 && gx < 31 && gy >= -6 && gy < 40;
     return east || north ? CellClass::Traversable : CellClass::NonTraversable;
@@ -71,7 +67,7 @@ TEST(PurePursuitController, FollowsAPathThatBendsWithinTheLookaheadInsteadOfTurn
   // then west along y = 0.35 over the block. The full lookahead point lies on the west leg, 0.93 rad off the
   // heading: turning to it faces the block's corner, where every arc clips the margin (seen in a TurtleBot3
   // arena, the robot rocking there for good). The nearer lookahead points lie ahead, up the first leg.
-  const auto map = window([](int gx, int gy) {
+  const auto map = controllerWindow([](int gx, int gy) {
     return gx >= -15 && gx <= -3 && gy >= -10 && gy <= 0 ? CellClass::NonTraversable : CellClass::Traversable;
   });
   const PurePursuitController c(PurePursuitController::Params{});
@@ -87,7 +83,7 @@ TEST(PurePursuitController, FollowsAPathThatBendsWithinTheLookaheadInsteadOfTurn
 }
 
 TEST(PurePursuitController, TurnsOnTheSpotWhenThePathIsBehind) {
-  const auto map = window([](int, int) { return CellClass::Traversable; });
+  const auto map = controllerWindow([](int, int) { return CellClass::Traversable; });
   const PurePursuitController c(PurePursuitController::Params{});
   const auto cmd = c.compute(Pose2(0.0, 0.0, 0.0), {{0.0, 0.0}, {-2.0, 0.1}}, map);
   EXPECT_EQ(cmd.status, Status::Following);
@@ -100,7 +96,8 @@ TEST(PurePursuitController, TurnsOnTheSpotWhenThePathIsBehind) {
 TEST(PurePursuitController, CutsAPathThroughAnObstacleAndStopsShortOfIt) {
   // A wall across x = 1 m: the path runs straight through it. The cautious controller cuts the path where it
   // leaves free space (the inflated wall), drives to the cut and reports Reached with `cut` set.
-  const auto map = window([](int gx, int) { return gx == 10 ? CellClass::NonTraversable : CellClass::Traversable; });
+  const auto map =
+      controllerWindow([](int gx, int) { return gx == 10 ? CellClass::NonTraversable : CellClass::Traversable; });
   const PurePursuitController c(PurePursuitController::Params{});
   const hitmap::test::ControllerDrive e = drive(c, Pose2(0.0, 0.0, 0.0), {{0.0, 0.0}, {3.0, 0.0}}, map, 40);
   EXPECT_EQ(e.last, Status::Reached);
@@ -115,7 +112,8 @@ TEST(PurePursuitController, CutsAPathThroughAnObstacleAndStopsShortOfIt) {
 
 TEST(PurePursuitController, RefusesToDriveIntoAnObstacleAndSaysBlockedWithoutCutting) {
   // The same wall with the cut off (strict mask everywhere): the clearance check alone stops the robot.
-  const auto map = window([](int gx, int) { return gx == 10 ? CellClass::NonTraversable : CellClass::Traversable; });
+  const auto map =
+      controllerWindow([](int gx, int) { return gx == 10 ? CellClass::NonTraversable : CellClass::Traversable; });
   PurePursuitController::Params params;
   params.cautious = false;
   const PurePursuitController c(params);
@@ -129,7 +127,8 @@ TEST(PurePursuitController, RefusesToDriveIntoAnObstacleAndSaysBlockedWithoutCut
 
 TEST(PurePursuitController, LeavesTheInflatedMarginItStoppedIn) {
   // The same wall; the robot stands 0.15 m from it (inside the 0.2 m margin) facing away, the path leads away.
-  const auto map = window([](int gx, int) { return gx == 10 ? CellClass::NonTraversable : CellClass::Traversable; });
+  const auto map =
+      controllerWindow([](int gx, int) { return gx == 10 ? CellClass::NonTraversable : CellClass::Traversable; });
   const PurePursuitController c(PurePursuitController::Params{});
   const Pose2 start(0.85, 0.0, M_PI);
   ASSERT_FALSE(map.isFree(start.translation()));
@@ -266,7 +265,7 @@ TEST(PurePursuitController, LeavesTheHiddenCellsMarginItStandsIn) {
   // cautious-free cells before they turned up. With leave_hidden_margin (the default since stop 25) a path leading
   // away is followed, not cut at the robot.
   const auto map =
-      window([](int gx, int) { return gx >= 10 && gx <= 12 ? CellClass::Unknown : CellClass::Traversable; });
+      controllerWindow([](int gx, int) { return gx >= 10 && gx <= 12 ? CellClass::Unknown : CellClass::Traversable; });
   ASSERT_TRUE(PurePursuitController::Params{}.leave_hidden_margin);
   const PurePursuitController c(PurePursuitController::Params{});
   const Pose2 start(0.75, 0.05, M_PI);
@@ -306,7 +305,7 @@ TEST(PurePursuitController, LeavesTheHiddenCellsMarginItStandsIn) {
 }
 
 TEST(PurePursuitController, ReportsNoPathAndReachedAndRefusesBadParams) {
-  const auto map = window([](int, int) { return CellClass::Traversable; });
+  const auto map = controllerWindow([](int, int) { return CellClass::Traversable; });
   const PurePursuitController c(PurePursuitController::Params{});
   EXPECT_EQ(c.compute(Pose2(), {}, map).status, Status::NoPath);
   const auto at = c.compute(Pose2(1.0, 1.0, 0.0), {{0.0, 0.0}, {1.05, 1.0}}, map);

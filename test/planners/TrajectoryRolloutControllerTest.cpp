@@ -8,11 +8,9 @@
 
 #include "hitmap/common/Error.h"
 #include "support/ControllerDrive.h"
-#include "support/OccupancyMaps.h"
 
 using hitmap::Pose2;
 using hitmap::Vec2;
-using hitmap::Vec2i;
 using hitmap::map::CellClass;
 using hitmap::planners::PurePursuitController;
 using hitmap::planners::TrajectoryRolloutController;
@@ -20,13 +18,9 @@ using Status = TrajectoryRolloutController::Status;
 
 namespace {
 
-constexpr double kRes = 0.1, kFrameS = 0.5;  // the episode's frame period (DESIGN 5.2)
+constexpr double kFrameS = 0.5;  // the episode's frame period (DESIGN 5.2)
 
-// A window [-2.5, 4.5)^2 m in O; classOf(gx, gy) on global cells.
-template <typename F>
-hitmap::map::OccupancyGrid window(F classOf) {
-  return hitmap::test::makeMap(70, kRes, Vec2i(-25, -25), classOf);
-}
+using hitmap::test::controllerWindow;
 
 TrajectoryRolloutController defaultController() {
   return TrajectoryRolloutController(PurePursuitController::Params{}, TrajectoryRolloutController::Params{});
@@ -47,7 +41,7 @@ const auto kWallAtOneMetre = [](int gx, int) { return gx == 10 ? CellClass::NonT
 }  // namespace
 
 TEST(TrajectoryRolloutController, DrivesAStraightPathStraightAtFullSpeed) {
-  const auto map = window(kOpen);
+  const auto map = controllerWindow(kOpen);
   const auto c = defaultController();
   const auto first = c.compute(Pose2(0.0, 0.0, 0.0), {{0.0, 0.0}, {3.0, 0.0}}, map);
   EXPECT_EQ(first.status, Status::Following);
@@ -62,7 +56,7 @@ TEST(TrajectoryRolloutController, DrivesAStraightPathStraightAtFullSpeed) {
 }
 
 TEST(TrajectoryRolloutController, TurnsOnTheSpotTowardsAPathBehindAndThenFollowsIt) {
-  const auto map = window(kOpen);
+  const auto map = controllerWindow(kOpen);
   const auto c = defaultController();
   // The path leads west: every forward rollout ends farther from the path or the local goal than the robot stands,
   // so it turns on the spot, the same way every frame (towards the headings whose rollouts close in), until it
@@ -84,7 +78,7 @@ TEST(TrajectoryRolloutController, TurnsOnTheSpotTowardsAPathBehindAndThenFollows
 
 TEST(TrajectoryRolloutController, TakesACorridorCornerWithoutLeavingFreeSpace) {
   // An L-shaped corridor 1.2 m wide: east along y = 0, then north along x = 2.5; walls everywhere else.
-  const auto map = window([](int gx, int gy) {
+  const auto map = controllerWindow([](int gx, int gy) {
     const bool east = gy >= -6 && gy < 6 && gx >= -20 && gx < 31;
     const bool north = gx >= 19 && gx < 31 && gy >= -6 && gy < 40;
     return east || north ? CellClass::Traversable : CellClass::NonTraversable;
@@ -99,7 +93,7 @@ TEST(TrajectoryRolloutController, TurnsBackThroughADoorWithoutRocking) {
   // A wall along y in [0, 0.3) m with a 0.8 m door (x in [-0.4, 0.4)); the robot stands just north of it facing
   // north-east, and the path leads back south through the door (gem_costmap in `rooms` asked this). The turn keeps
   // one sense until the robot faces a heading whose rollouts close in, then it drives through.
-  const auto map = window([](int gx, int gy) {
+  const auto map = controllerWindow([](int gx, int gy) {
     return gy >= 0 && gy < 3 && (gx < -4 || gx >= 4) ? CellClass::NonTraversable : CellClass::Traversable;
   });
   const auto c = defaultController();
@@ -119,7 +113,7 @@ TEST(TrajectoryRolloutController, TurnsBackThroughADoorWithoutRocking) {
 }
 
 TEST(TrajectoryRolloutController, CutsAPathThroughAnObstacleAndStopsShortOfIt) {
-  const auto map = window(kWallAtOneMetre);
+  const auto map = controllerWindow(kWallAtOneMetre);
   const auto c = defaultController();
   const Drive r = drive(c, Pose2(0.0, 0.0, 0.0), {{0.0, 0.0}, {3.0, 0.0}}, map, 40);
   EXPECT_EQ(r.last, Status::Reached);
@@ -133,7 +127,7 @@ TEST(TrajectoryRolloutController, BacksUpWhenNoRolloutEndsWhereTheGoalFieldReach
   // The wall closes the window from side to side and the path runs through it (no cut: strict mask everywhere).
   // No cell on the robot's side is reachable from the local goal, so every rollout and the turn are refused: the
   // robot backs up slowly (base_local_planner's escape) and says Blocked; with escape_vel_mps 0 it turns on the spot.
-  const auto map = window(kWallAtOneMetre);
+  const auto map = controllerWindow(kWallAtOneMetre);
   PurePursuitController::Params checks;
   checks.cautious = false;
   TrajectoryRolloutController::Params params;
@@ -153,8 +147,8 @@ TEST(TrajectoryRolloutController, BacksUpWhenNoRolloutEndsWhereTheGoalFieldReach
 
 TEST(TrajectoryRolloutController, OccupancyCostIsCostmap2dsInflation) {
   // One obstacle cell centred at (1.05, 0.05); the map's robot radius is 0.2 m.
-  const auto map =
-      window([](int gx, int gy) { return gx == 10 && gy == 0 ? CellClass::NonTraversable : CellClass::Traversable; });
+  const auto map = controllerWindow(
+      [](int gx, int gy) { return gx == 10 && gy == 0 ? CellClass::NonTraversable : CellClass::Traversable; });
   const auto c = defaultController();
   EXPECT_EQ(c.occupancyCost(map, Vec2(0.0, 0.05)), 0.0);                              // 1.05 m: beyond 0.55 m
   EXPECT_EQ(c.occupancyCost(map, Vec2(0.95, 0.05)), 253.0);                           // 0.1 m: inscribed
@@ -162,7 +156,7 @@ TEST(TrajectoryRolloutController, OccupancyCostIsCostmap2dsInflation) {
 }
 
 TEST(TrajectoryRolloutController, ReportsNoPathAndReachedAndRefusesBadParams) {
-  const auto map = window(kOpen);
+  const auto map = controllerWindow(kOpen);
   const auto c = defaultController();
   EXPECT_EQ(c.compute(Pose2(), {}, map).status, Status::NoPath);
   const auto at = c.compute(Pose2(1.0, 1.0, 0.0), {{0.0, 0.0}, {1.05, 1.0}}, map);

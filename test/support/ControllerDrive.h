@@ -1,6 +1,6 @@
 #pragma once
 
-// Drives a local controller frame by frame on exact arcs over a fixed map, for the controller tests.
+// The controller tests' map and their frame-by-frame drive of a local controller on exact arcs over it.
 
 #include <gtest/gtest.h>
 
@@ -12,8 +12,15 @@
 #include "hitmap/map/OccupancyGrid.h"
 #include "hitmap/planners/controller/LocalController.h"
 #include "hitmap/planners/controller/PurePursuitController.h"
+#include "support/OccupancyMaps.h"
 
 namespace hitmap::test {
+
+// A window [-2.5, 4.5)^2 m in O at 0.1 m (robot radius 0.2 m, Unknown cells hidden); classOf(gx, gy) on global cells.
+template <typename F>
+map::OccupancyGrid controllerWindow(F classOf) {
+  return makeMap(70, 0.1, Vec2i(-25, -25), classOf);
+}
 
 struct ControllerDrive {
   std::vector<Pose2> poses;  // the start, then the pose after each frame
@@ -25,8 +32,8 @@ struct ControllerDrive {
 
 // Runs `c` in frame_s frames until it reports Reached (or max_frames); every command within the speed limits.
 inline ControllerDrive drive(const planners::LocalController& c, Pose2 pose, const std::vector<Vec2>& path,
-                             const map::OccupancyGrid& map, int max_frames, double max_linear_mps = 0.26,
-                             double max_angular_rps = 1.8, double frame_s = 0.5) {
+                             const map::OccupancyGrid& map, int max_frames, double max_linear_mps,
+                             double max_angular_rps, double frame_s) {
   ControllerDrive d;
   d.poses.push_back(pose);
   for (; d.frames < max_frames; ++d.frames) {
