@@ -57,6 +57,8 @@ RunConfigBinding::RunConfigBinding(io::ParamTable& t, RunConfig& c) : sensor_(c.
   HITMAP_PARAM(t, ctl, pc, start_free_radius_m, "unchecked start of the arc when the robot stands in the margin");
   HITMAP_PARAM(t, ctl, pc, near_radius_m, "the strict free mask applies nearer than this, the cautious one beyond");
   HITMAP_PARAM(t, ctl, pc, blocked_turn_rps, "least turn rate when blocked");
+  HITMAP_PARAM(t, ctl, pc, seek_free_heading,
+               "no arc free: drive a straight one that gets nearer, or turn to the nearest heading with one");
   HITMAP_PARAM(t, ctl, pc, cautious, "false: the strict mask everywhere (no cut at unknown space)");
   HITMAP_PARAM(t, ctl, pc, leave_hidden_margin, "a robot inside the hidden cells' margin may leave it");
   HITMAP_PARAM(t, ctl, pc, keep_disc_off_unknown, "the arc may not bring the disc over Unknown cells it is not over");

@@ -287,6 +287,7 @@ PurePursuitController::Command PurePursuitController::compute(const Pose2& T_O_B
   const double v_try = 0.5 * std::min(params_.max_linear_mps, std::max(to_goal / params_.slow_down_s, 0.05));
   bool found = false;
   constexpr int kTurnSamples = 9;
+  constexpr int kHeadingSamples = 36;  // for the turn when no arc is free (10 degrees apart)
   for (int k = 0; k < kTurnSamples; ++k) {
     const double w = w_max * (2.0 * k / (kTurnSamples - 1) - 1.0);
     const double d = (driveArc(T_O_B, v_try, w, params_.horizon_s).translation() - target).norm();
@@ -299,6 +300,34 @@ PurePursuitController::Command PurePursuitController::compute(const Pose2& T_O_B
   }
   if (found) {
     c.status = Status::Following;
+    return c;
+  }
+  // None ends a step nearer. A straight arc at that speed that ends nearer at all is driven; else the robot turns
+  // on the spot towards the heading nearest to its own from which one would (a robot that stopped beside a
+  // narrow door's margin may need to face across the door to leave its cell; turning towards the lookahead point
+  // alone rocked about the heading that faces it, where nothing is free). The candidates depend on where the
+  // robot stands, not on its heading, so the turn keeps its sense until the robot faces one.
+  const auto nearerAndFree = [&](const Pose2& facing) {
+    return (driveArc(facing, v_try, 0.0, params_.horizon_s).translation() - target).norm() < now &&
+           arcIsFree(facing, v_try, 0.0, params_.horizon_s, map);
+  };
+  if (!params_.seek_free_heading) return turnOnTheSpot(Status::Blocked);
+  if (nearerAndFree(T_O_B)) {
+    c.v_mps = v_try;
+    c.w_rps = 0.0;
+    c.status = Status::Following;
+    return c;
+  }
+  double best_turn = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < kHeadingSamples; ++k) {
+    const double heading = -M_PI + 2.0 * M_PI * k / kHeadingSamples;
+    const double turn = std::remainder(heading - T_O_B.yaw, 2.0 * M_PI);
+    if (std::abs(turn) < std::abs(best_turn) && nearerAndFree(Pose2(robot.x(), robot.y(), heading))) best_turn = turn;
+  }
+  if (std::isfinite(best_turn)) {
+    c.v_mps = 0.0;
+    c.w_rps = std::clamp(params_.turn_gain * best_turn, -w_max, w_max);
+    c.status = Status::Blocked;
     return c;
   }
   return turnOnTheSpot(Status::Blocked);

@@ -31,8 +31,12 @@ namespace hitmap::planners {
 // speed is free, the same is tried towards the point at half and a quarter of the lookahead (a path that bends
 // round a door jamb: the far lookahead point cuts the corner). Then arcs at half speed over nine turn rates are
 // tried, the free one ending nearest the lookahead point taken when it ends nearer than the robot stands (a
-// narrow passage the pursuit arcs clip). Then the robot turns on the spot towards the
-// nearest of those points at blocked_turn_rps (slowly: a disc turning in place cannot collide; the sensor looks
+// narrow passage the pursuit arcs clip). With seek_free_heading, next the straight arc at that speed is driven if it
+// is free and ends nearer at all; else the robot turns on the spot (status Blocked) to the nearest of 36 headings
+// from which it would be: a robot that stopped at a narrow door's margin, a centimetre from the margin cell ahead,
+// may have to face across the door to leave its cell, and those headings depend on where it stands, not on its
+// heading, so the turn keeps its sense. Failing that (or without the rule) the robot turns on the spot towards the
+// nearest of the points tried at blocked_turn_rps (slowly: a disc turning in place cannot collide; the sensor looks
 // around, and a heading between the near and the far point may free an arc) and the status says Blocked, for the
 // planner to re-plan.
 // With keep_body_off_obstacles every judged point must also keep the robot's disc off the obstacle cells' squares
@@ -73,6 +77,10 @@ class PurePursuitController : public LocalController {
     double start_free_radius_m = 0.15;
     double near_radius_m = 0.0;      // the strict mask applies nearer than this; the cautious one beyond
     double blocked_turn_rps = 0.5;   // the least turn rate when blocked (to look around)
+    // true: with no arc free, a straight arc at half speed that ends nearer the lookahead point is driven, else the
+    // robot turns to the heading nearest its own from which one would (class comment; false: the slow blocked turn
+    // alone, the behaviour before stop 27).
+    bool seek_free_heading = true;
     bool cautious = true;            // false: the strict mask everywhere (no cut at unknown space)
     // true: a robot inside the hidden cells' margin may leave it (class comment; false: the behaviour before stop 25).
     bool leave_hidden_margin = true;

@@ -239,13 +239,22 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
   // which a frozen edge clipped and no live one threads. Without it the robot in a room whose door the roadmap lost
   // turned there for good (an ablation rooms run, W_d 1 / W_l 0.2, `stuck` after 263 frames).
   std::vector<std::int64_t> grid_start_cells;  // pass 2: per node, the cell of a grid start (-1: not one)
+  // The avoided places, except the robot's own start nodes (the robot is there already). The second pass's grid
+  // starts are not exempt: one in an avoided place is dropped, else the places would not hold in that pass.
+  const std::vector<std::uint8_t>* avoid = nullptr;
+  if (!avoided_.empty() && avoided_.mask(nodes, avoid_mask_)) {
+    for (const auto& s : starts) avoid_mask_[s.node] = 0;
+    avoid = &avoid_mask_;
+  }
   for (int pass = 0; pass < 2; ++pass) {
-    if (pass == 1 && !gridStarts(occupancy, robot, nodes, is_start, starts, grid_start_cells)) break;
-    // The avoided places, except the start nodes (the robot is there already).
-    const std::vector<std::uint8_t>* avoid = nullptr;
-    if (!avoided_.empty() && avoided_.mask(nodes, avoid_mask_)) {
-      for (const auto& s : starts) avoid_mask_[s.node] = 0;
-      avoid = &avoid_mask_;
+    if (pass == 1) {
+      const std::size_t robot_starts = starts.size();
+      if (!gridStarts(occupancy, robot, nodes, is_start, starts, grid_start_cells)) break;
+      if (avoid != nullptr)
+        starts.erase(std::remove_if(starts.begin() + static_cast<std::ptrdiff_t>(robot_starts), starts.end(),
+                                    [&](const auto& s) { return avoid_mask_[s.node] != 0; }),
+                     starts.end());
+      if (starts.size() == robot_starts) break;
     }
     // One search over the local area gives every node's cost from the robot (what it reaches, where the route
     // beyond starts); the path to the one chosen is an A* of its own (its ties broken towards the target).
@@ -260,6 +269,8 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
         // A grid start (pass 2): the grid path to its cell first, traced for the one path that begins there.
         w = grid_starts_.pathTo(occupancy, map::FreeMask::Strict,
                                 static_cast<std::uint32_t>(grid_start_cells[ids.front()]));
+        // The grid path knows no avoided place: one that crosses a place is no way.
+        if (avoid != nullptr && avoided_.blocks(w, robot, params_.start_radius_m)) return std::vector<Vec2>();
       } else {
         w.push_back(robot);
         if (step_out_m > 0.0) w.push_back(from);
@@ -310,7 +321,7 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
     candidates_.clear();
     bool current_found = false;
     auto utility = [&](const Vec2& f, double goal_distance, double robot_cost) {
-      return params_.w_d * goal_distance + (last_frontier_ ? params_.w_l * (*last_frontier_ - f).norm() : 0.0) +
+      return params_.w_d * goal_distance + (last_chosen_ ? params_.w_l * (*last_chosen_ - f).norm() : 0.0) +
              params_.w_r * robot_cost;
     };
     double bound = std::numeric_limits<double>::infinity();  // the best Euclidean utility considered so far
@@ -341,8 +352,7 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
           known_walls_
               ? 0.0
               : params_.w_d * std::max(0.0, (centre - in.goal_O).norm() - comp.radius_m) +
-                    (last_frontier_ ? params_.w_l * std::max(0.0, (centre - *last_frontier_).norm() - comp.radius_m)
-                                    : 0.0);
+                    (last_chosen_ ? params_.w_l * std::max(0.0, (centre - *last_chosen_).norm() - comp.radius_m) : 0.0);
       far_order_.push_back({b, c});
     }
     std::sort(far_order_.begin(), far_order_.end());
@@ -391,7 +401,7 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
       const Candidate& c = candidates_[i];
       std::vector<Vec2> path = c.node != topology::LocalArea::kNoNode ? pathTo(c.node) : routeTo(c.far);
       if (path.empty()) continue;
-      last_frontier_ = c.position_O;
+      last_frontier_ = last_chosen_ = c.position_O;
       plan.waypoints_O = std::move(path);
       plan.mode = "explore";
       last_path_ = plan.waypoints_O;
@@ -443,7 +453,8 @@ bool HiTMapPlanner::detourNearRobot(const map::OccupancyGrid& occupancy, std::ve
   if (k == 0) return false;
   std::vector<Vec2> leg =
       detour_search_.shortestPath(occupancy, map::FreeMask::Cautious, path.front(), path[k], params_.start_radius_m);
-  if (leg.size() < 2) return false;
+  // A leg through an avoided place (Params::avoid_frames) would undo the rule the searches kept.
+  if (leg.size() < 2 || avoided_.blocks(leg, path.front(), params_.start_radius_m)) return false;
   leg.insert(leg.end(), path.begin() + static_cast<std::ptrdiff_t>(k + 1), path.end());
   path = std::move(leg);
   return true;

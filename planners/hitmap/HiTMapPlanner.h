@@ -116,6 +116,7 @@ class HiTMapPlanner : public ExplorationPlanner {
   Plan step(const PlannerInput& input) override;
   void clear() override {
     last_frontier_.reset();
+    last_chosen_.reset();
     given_up_.clear();
     blocked_ = 0;
     watch_ = MotionWatch();
@@ -137,6 +138,9 @@ class HiTMapPlanner : public ExplorationPlanner {
   std::size_t memoryBytes() const override { return known_walls_ ? walls_.memoryBytes() : 0; }
   PlannerTimes lastTimes() const override { return times_; }
   const std::vector<Vec2>& givenUp() const { return given_up_; }
+  // The frontier being driven to (none right after it was given up) and F_last, the utility's last chosen one.
+  const std::optional<Vec2>& drivingTo() const { return last_frontier_; }
+  const std::optional<Vec2>& lastChosen() const { return last_chosen_; }
   const ObstacleMemory& knownWalls() const { return walls_; }
   const AvoidedPlaces& avoided() const { return avoided_; }
 
@@ -174,7 +178,10 @@ class HiTMapPlanner : public ExplorationPlanner {
                   std::vector<topology::LocalArea::Start>& starts, std::vector<std::int64_t>& cells);
 
   Params params_;
-  std::optional<Vec2> last_frontier_;
+  std::optional<Vec2> last_frontier_;  // the frontier being driven to (reset when it is given up)
+  // F_last of the utility, the paper's "last chosen position": kept when that frontier is given up or reached, so
+  // that the next choice stays near it instead of ranking by the goal distance alone.
+  std::optional<Vec2> last_chosen_;
   std::vector<Vec2> given_up_;
   int blocked_ = 0;
   MotionWatch watch_;  // restarted when the robot moves or a frontier is given up

@@ -53,6 +53,9 @@ TEST_P(HiddenMargin, FrontierLeavesTheDoorWhoseJambsTurnedHidden) {
   const auto world = hitmap::world::loadWorld("scene:rooms?seed=2");
   auto config = hitmap::test::simAgentConfig();
   config.controller.leave_hidden_margin = c.leave_hidden_margin;
+  // The controller of stop 25: since stop 27 its blocked robot turns to a free heading, which changes this episode
+  // long before the door (frame 198), and the robot never comes to stand there.
+  config.controller.seek_free_heading = false;
   hitmap::planners::FrontierPlanner::Params fp;
   fp.blocked.robot_keep_m = c.robot_keep_m;
   const auto r =

@@ -324,3 +324,36 @@ TEST(PurePursuitController, ReportsNoPathAndReachedAndRefusesBadParams) {
   bad.max_linear_mps = std::nan("");
   EXPECT_THROW(PurePursuitController{bad}, hitmap::Error);
 }
+
+TEST(PurePursuitController, TurnsToFaceAcrossANarrowDoorItStandsBesideAndGoesThrough) {
+  // A wall (y in [-0.3, 0)) with a door 0.6 m wide: its free cells are the two at x in [0.2, 0.4). The robot
+  // stopped above the door's left margin, a centimetre above the cell row where the margin begins, facing down
+  // and right (scene:rooms layout 1 at frame 294, stuck there before: every arc from this heading, towards the
+  // lookahead point or not, enters the margin cell below it, and the blocked turn towards that point rocked
+  // about the heading that faces it). The path goes right, then down through the door.
+  const auto map = controllerWindow([](int gx, int gy) {
+    return gy >= -3 && gy <= -1 && (gx < 0 || gx > 5) ? CellClass::NonTraversable : CellClass::Traversable;
+  });
+  const PurePursuitController c(PurePursuitController::Params{});
+  const Pose2 start(0.158, 0.009, -0.6);
+  ASSERT_TRUE(map.isFree(start.translation()));
+  ASSERT_FALSE(map.isFree(Vec2(0.15, -0.05)));  // the margin cell below
+  const std::vector<Vec2> path = {{0.158, 0.009}, {0.15, 0.05}, {0.25, 0.05}, {0.25, -0.55}, {0.25, -1.2}};
+  const auto first = c.compute(start, path, map);
+  EXPECT_EQ(first.v_mps, 0.0);  // nothing free ahead: a turn on the spot, towards the door's axis (left)
+  EXPECT_GT(first.w_rps, 0.0);
+  const hitmap::test::ControllerDrive e = drive(c, start, path, map, 40);
+  EXPECT_EQ(e.last, Status::Reached) << e.frames << " frames";
+  EXPECT_LT(e.poses.back().y, -1.0);
+  for (const Pose2& p : e.poses) EXPECT_TRUE(map.isFree(p.translation())) << p.x << ", " << p.y;
+  // Standing, it turns one way until it drives (no rocking).
+  int sense = 0;
+  for (std::size_t i = 1; i < e.poses.size() && (e.poses[i].translation() - start.translation()).norm() < 1e-9; ++i) {
+    const double turn = std::remainder(e.poses[i].yaw - e.poses[i - 1].yaw, 2.0 * M_PI);
+    const int s = turn > 1e-9 ? 1 : turn < -1e-9 ? -1 : 0;
+    if (sense != 0 && s != 0) {
+      EXPECT_EQ(s, sense) << "frame " << i;
+    }
+    if (s != 0) sense = s;
+  }
+}
