@@ -274,17 +274,28 @@ PurePursuitController::Command PurePursuitController::compute(const Pose2& T_O_B
       }
     }
   }
-  // The path lies off the heading and no nearer point of it is ahead: turn towards it.
+  const Vec2& target = full_target;
+  const double now = (target - robot).norm();
+  const double v_try = 0.5 * std::min(params_.max_linear_mps, std::max(to_goal / params_.slow_down_s, 0.05));
+  // The straight arc at v_try from `facing` is free and ends nearer the lookahead point (seek_free_heading below).
+  const auto nearerAndFree = [&](const Pose2& facing) {
+    return (driveArc(facing, v_try, 0.0, params_.horizon_s).translation() - target).norm() < now &&
+           arcIsFree(facing, v_try, 0.0, params_.horizon_s, map);
+  };
+  // The path lies off the heading and no nearer point of it is ahead: turn towards it - unless facing it leaves
+  // no straight arc free (seek_free_heading): then the robot looks for a heading below, as when no arc is free,
+  // instead of turning back to face the path and away again for good (frontier, rooms layout 5).
   if (full_off_heading) {
-    alpha = full_alpha;
-    return turnOnTheSpot(Status::Following);
+    const Vec2 to_target = target - robot;
+    if (!params_.seek_free_heading ||
+        nearerAndFree(Pose2(robot.x(), robot.y(), std::atan2(to_target.y(), to_target.x())))) {
+      alpha = full_alpha;
+      return turnOnTheSpot(Status::Following);
+    }
   }
   // No pursuit arc is free (a passage the lookahead arcs clip): sample arcs at half speed over the turn rates and
   // take the free one that ends nearest to the lookahead point, if it gets nearer than the robot is (DWA-like).
-  const Vec2& target = full_target;
-  const double now = (target - robot).norm();
   double best_d = now - params_.check_step_m;
-  const double v_try = 0.5 * std::min(params_.max_linear_mps, std::max(to_goal / params_.slow_down_s, 0.05));
   bool found = false;
   constexpr int kTurnSamples = 9;
   constexpr int kHeadingSamples = 36;  // for the turn when no arc is free (10 degrees apart)
@@ -307,10 +318,6 @@ PurePursuitController::Command PurePursuitController::compute(const Pose2& T_O_B
   // narrow door's margin may need to face across the door to leave its cell; turning towards the lookahead point
   // alone rocked about the heading that faces it, where nothing is free). The candidates depend on where the
   // robot stands, not on its heading, so the turn keeps its sense until the robot faces one.
-  const auto nearerAndFree = [&](const Pose2& facing) {
-    return (driveArc(facing, v_try, 0.0, params_.horizon_s).translation() - target).norm() < now &&
-           arcIsFree(facing, v_try, 0.0, params_.horizon_s, map);
-  };
   if (!params_.seek_free_heading) return turnOnTheSpot(Status::Blocked);
   if (nearerAndFree(T_O_B)) {
     c.v_mps = v_try;

@@ -357,3 +357,31 @@ TEST(PurePursuitController, TurnsToFaceAcrossANarrowDoorItStandsBesideAndGoesThr
     if (s != 0) sense = s;
   }
 }
+
+TEST(PurePursuitController, GoesThroughANarrowDoorFromEveryStartAroundIt) {
+  // The door above, from starts on a 3 cm grid over the room's free cells within 0.5 m of it, 12 headings each,
+  // the path through (0.25, 0.3) and the door's middle. Without seek_free_heading (the stop 26 controller) the
+  // robot rocked for good from 527 of the 6264 starts, its blocked turn towards the lookahead point; with the free
+  // heading but the turn back to face a path off the heading still first, from about 5 % of them (frontier, rooms
+  // layout 5). Every start now gets through.
+  const auto map = controllerWindow([](int gx, int gy) {
+    return gy >= -3 && gy <= -1 && (gx < 0 || gx > 5) ? CellClass::NonTraversable : CellClass::Traversable;
+  });
+  const PurePursuitController c(PurePursuitController::Params{});
+  int starts = 0;
+  for (int ix = 0; ix <= 40; ++ix)
+    for (int iy = 0; iy <= 16; ++iy)
+      for (int k = 0; k < 12; ++k) {
+        const Pose2 start(-0.4 + 0.03 * ix, 0.03 * iy, -M_PI + 2.0 * M_PI * k / 12);
+        if (!map.isFree(start.translation())) continue;
+        ++starts;
+        const std::vector<Vec2> path = {start.translation(), {0.25, 0.3}, {0.25, -0.55}, {0.25, -1.2}};
+        const hitmap::test::ControllerDrive e = drive(c, start, path, map, 150);
+        EXPECT_EQ(e.last, Status::Reached) << "start " << start.x << ", " << start.y << ", " << start.yaw;
+        // The masks judge cell centres, which lets the 0.2 m disc within about 0.15 m of a wall cell's square (see
+        // keep_body_off_obstacles); never nearer than 0.1 m.
+        for (const Pose2& p : e.poses)
+          ASSERT_FALSE(PurePursuitController::discOverlapsObstacle(map, p.translation(), 0.1)) << p.x << ", " << p.y;
+      }
+  EXPECT_EQ(starts, 6264);
+}
