@@ -15,6 +15,7 @@
 #include "hitmap/planners/hitmap/HiTMapPlanner.h"
 #include "hitmap/sim/Episode.h"
 #include "hitmap/world/WorldLoader.h"
+#include "support/AgentTap.h"
 #include "support/NavigationConfig.h"
 
 namespace {
@@ -23,24 +24,19 @@ using hitmap::Vec2;
 using hitmap::planners::HiTMapPlanner;
 
 // The navigation agent, recording after each frame what the planner drives to and its F_last.
-class Recorder : public hitmap::sim::Agent {
+class Recorder : public hitmap::test::AgentTap {
  public:
   struct Frame {
     std::optional<Vec2> driving_to, last_chosen;
   };
   Recorder(hitmap::navigation::NavigationAgent& agent, const HiTMapPlanner& planner)
-      : agent_(agent), planner_(planner) {}
-  hitmap::sim::AgentCommand step(const hitmap::sim::AgentInput& in) override {
-    const hitmap::sim::AgentCommand c = agent_.step(in);
-    frames.push_back({planner_.drivingTo(), planner_.lastChosen()});
-    return c;
-  }
-  int currentSubmap() const override { return agent_.currentSubmap(); }
-  bool startedSubmap() const override { return agent_.startedSubmap(); }
+      : AgentTap(agent), planner_(planner) {}
   std::vector<Frame> frames;
 
  private:
-  hitmap::navigation::NavigationAgent& agent_;
+  void afterStep(const hitmap::sim::AgentInput&, hitmap::sim::AgentCommand&) override {
+    frames.push_back({planner_.drivingTo(), planner_.lastChosen()});
+  }
   const HiTMapPlanner& planner_;
 };
 
@@ -53,12 +49,7 @@ TEST(LastChosenFrontier, OutlivesTheFrontierGivenUpAndIsTheOneDrivenTo) {
   const HiTMapPlanner& p = *planner;
   hitmap::navigation::NavigationAgent agent(hitmap::test::simAgentConfig(), std::move(planner));
   Recorder recorder(agent, p);
-  const auto& q = world.queries().front();
-  hitmap::sim::EpisodeParams ep;
-  ep.seed = 1;
-  ep.max_frames = 1500;
-  const auto r =
-      hitmap::sim::runEpisode(world, hitmap::Pose2(q.start.x(), q.start.y(), q.start_yaw), q.goal, recorder, ep);
+  const auto r = hitmap::test::runQuery(world, recorder, 1, 1500);
   ASSERT_EQ(r.termination, hitmap::sim::Termination::Goal) << hitmap::sim::terminationName(r.termination);
 
   std::size_t first = 0;

@@ -16,6 +16,7 @@
 #include "hitmap/planners/hitmap/HiTMapPlanner.h"
 #include "hitmap/sim/Episode.h"
 #include "hitmap/world/WorldLoader.h"
+#include "support/AgentTap.h"
 #include "support/NavigationConfig.h"
 
 namespace {
@@ -28,7 +29,7 @@ constexpr std::uint32_t kStuckFrom = 120, kStuckTo = 160;
 
 // The navigation agent with wheels that do not turn in [kStuckFrom, kStuckTo); records each frame's plan, the
 // robot's estimate and the planner's avoided places.
-class StuckWheels : public hitmap::sim::Agent {
+class StuckWheels : public hitmap::test::AgentTap {
  public:
   struct Frame {
     Vec2 robot_O = Vec2::Zero();
@@ -36,19 +37,14 @@ class StuckWheels : public hitmap::sim::Agent {
     std::vector<AvoidedPlaces::Place> places;
   };
   StuckWheels(hitmap::navigation::NavigationAgent& agent, const HiTMapPlanner& planner)
-      : agent_(agent), planner_(planner) {}
-  hitmap::sim::AgentCommand step(const hitmap::sim::AgentInput& in) override {
-    hitmap::sim::AgentCommand c = agent_.step(in);
-    frames.push_back({in.T_O_B.translation(), agent_.lastPlan().waypoints_O, planner_.avoided().places()});
-    if (in.frame >= kStuckFrom && in.frame < kStuckTo) c.v_mps = c.w_rps = 0.0;
-    return c;
-  }
-  int currentSubmap() const override { return agent_.currentSubmap(); }
-  bool startedSubmap() const override { return agent_.startedSubmap(); }
+      : AgentTap(agent), planner_(planner) {}
   std::vector<Frame> frames;
 
  private:
-  hitmap::navigation::NavigationAgent& agent_;
+  void afterStep(const hitmap::sim::AgentInput& in, hitmap::sim::AgentCommand& c) override {
+    frames.push_back({in.T_O_B.translation(), agent().lastPlan().waypoints_O, planner_.avoided().places()});
+    if (in.frame >= kStuckFrom && in.frame < kStuckTo) c.v_mps = c.w_rps = 0.0;
+  }
   const HiTMapPlanner& planner_;
 };
 
@@ -66,11 +62,7 @@ Drive drive(int avoid_frames) {
   const HiTMapPlanner& p = *planner;
   hitmap::navigation::NavigationAgent agent(hitmap::test::simAgentConfig(), std::move(planner));
   StuckWheels wheels(agent, p);
-  const auto& q = world.queries().front();
-  hitmap::sim::EpisodeParams ep;
-  ep.seed = 1;
-  ep.max_frames = 1500;
-  run.result = hitmap::sim::runEpisode(world, hitmap::Pose2(q.start.x(), q.start.y(), q.start_yaw), q.goal, wheels, ep);
+  run.result = hitmap::test::runQuery(world, wheels, 1, 1500);
   run.frames = std::move(wheels.frames);
   return run;
 }

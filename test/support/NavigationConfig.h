@@ -27,16 +27,21 @@ inline navigation::NavigationAgent::Params simAgentConfig() {
   return p;
 }
 
+// One episode of `agent` from the world's first query with `seed`.
+inline sim::EpisodeResult runQuery(const world::World& world, sim::Agent& agent, std::uint64_t seed, int max_frames) {
+  const auto& q = world.queries().front();
+  sim::EpisodeParams p;
+  p.seed = seed;
+  p.max_frames = max_frames;
+  return sim::runEpisode(world, Pose2(q.start.x(), q.start.y(), q.start_yaw), q.goal, agent, p);
+}
+
 // One episode of `planner` from the world's first query, with the agent's `config` and `seed`.
 inline sim::EpisodeResult runQuery(const world::World& world, const navigation::NavigationAgent::Params& config,
                                    std::unique_ptr<planners::ExplorationPlanner> planner, std::uint64_t seed,
                                    int max_frames, std::unique_ptr<navigation::NavigationAgent>* agent_out = nullptr) {
-  const auto& q = world.queries().front();
   auto agent = std::make_unique<navigation::NavigationAgent>(config, std::move(planner));
-  sim::EpisodeParams p;
-  p.seed = seed;
-  p.max_frames = max_frames;
-  const auto r = sim::runEpisode(world, Pose2(q.start.x(), q.start.y(), q.start_yaw), q.goal, *agent, p);
+  const auto r = runQuery(world, *agent, seed, max_frames);
   if (agent_out) *agent_out = std::move(agent);
   return r;
 }
