@@ -23,8 +23,10 @@ namespace hitmap::planners {
 // Each call: the lookahead point is the first point of the path, from the point nearest to the robot on, that
 // lies lookahead_m away (else the path's end). With heading error alpha to it, |alpha| > rotate_in_place_rad
 // turns on the spot (w = clamp(turn_gain alpha)) unless a nearer point (below) is within that angle and free to
-// drive to (a path bending within the lookahead); otherwise v = max_linear_mps (slowed to reach the goal
-// within one slow_down_s), w = v * curvature (2 y / d^2 of the point in the body frame), both within the
+// drive to (a path bending within the lookahead), or, with seek_free_heading, the straight arc at half speed
+// facing the point is not free or ends no nearer (then the rules for no free arc below decide: turning to face the
+// path and away to a free heading again rocked the robot for good); otherwise v = max_linear_mps (slowed to reach
+// the goal within one slow_down_s), w = v * curvature (2 y / d^2 of the point in the body frame), both within the
 // limits (w clamped scales v down to keep the arc). The arc is then checked: the robot's centre at every
 // check_step_m along v * horizon_s must stay on free cells (strict within near_radius_m, cautious beyond);
 // if it does not, v is halved up to three times. If no
