@@ -240,22 +240,14 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
   // turned there for good (an ablation rooms run, W_d 1 / W_l 0.2, `stuck` after 263 frames).
   std::vector<std::int64_t> grid_start_cells;  // pass 2: per node, the cell of a grid start (-1: not one)
   // The avoided places, except the robot's own start nodes (the robot is there already). The second pass's grid
-  // starts are not exempt: one in an avoided place is dropped, else the places would not hold in that pass.
+  // starts are not exempt (gridStarts skips them), else the places would not hold in that pass.
   const std::vector<std::uint8_t>* avoid = nullptr;
   if (!avoided_.empty() && avoided_.mask(nodes, avoid_mask_)) {
     for (const auto& s : starts) avoid_mask_[s.node] = 0;
     avoid = &avoid_mask_;
   }
   for (int pass = 0; pass < 2; ++pass) {
-    if (pass == 1) {
-      const std::size_t robot_starts = starts.size();
-      if (!gridStarts(occupancy, robot, nodes, is_start, starts, grid_start_cells)) break;
-      if (avoid != nullptr)
-        starts.erase(std::remove_if(starts.begin() + static_cast<std::ptrdiff_t>(robot_starts), starts.end(),
-                                    [&](const auto& s) { return avoid_mask_[s.node] != 0; }),
-                     starts.end());
-      if (starts.size() == robot_starts) break;
-    }
+    if (pass == 1 && !gridStarts(occupancy, robot, nodes, is_start, avoid, starts, grid_start_cells)) break;
     // One search over the local area gives every node's cost from the robot (what it reaches, where the route
     // beyond starts); the path to the one chosen is an A* of its own (its ties broken towards the target).
     area.costsFrom(starts, cost_, avoid);
@@ -418,7 +410,7 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
 
 bool HiTMapPlanner::gridStarts(const map::OccupancyGrid& occupancy, const Vec2& robot,
                                const std::vector<topology::LocalAreaNode>& nodes,
-                               const std::vector<std::uint8_t>& is_start,
+                               const std::vector<std::uint8_t>& is_start, const std::vector<std::uint8_t>* avoid,
                                std::vector<topology::LocalArea::Start>& starts, std::vector<std::int64_t>& cells) {
   if (!grid_starts_.distances(occupancy, map::FreeMask::Strict, robot, params_.start_radius_m)) return false;
   const std::vector<float>& d = grid_starts_.distanceField();
@@ -426,7 +418,8 @@ bool HiTMapPlanner::gridStarts(const map::OccupancyGrid& occupancy, const Vec2& 
   bool added = false;
   for (std::size_t n = 0; n < nodes.size(); ++n) {
     int ix = 0, iy = 0;
-    if (is_start[n] || !occupancy.grid.cellOf(nodes[n].position_O, ix, iy)) continue;
+    if (is_start[n] || (avoid != nullptr && (*avoid)[n] != 0) || !occupancy.grid.cellOf(nodes[n].position_O, ix, iy))
+      continue;
     const std::size_t cell = occupancy.grid.index(ix, iy);
     if (!std::isfinite(d[cell])) continue;
     cells[n] = static_cast<std::int64_t>(cell);

@@ -169,13 +169,14 @@ class HiTMapPlanner : public ExplorationPlanner {
   // Params::detour_frames: replaces the path's start, up to its first waypoint detour_m on (or its last) that is
   // cautious-free, by a grid path on the cautious mask; false (path unchanged) when there is none.
   bool detourNearRobot(const map::OccupancyGrid& occupancy, std::vector<Vec2>& path);
-  // The second pass's starts (decide()): adds to starts every node not a start yet (is_start) whose cell the robot
-  // reaches over the strictly free cells, at the grid distance, and sets cells[n] to that cell (-1 elsewhere): the
-  // grid path from the robot to it is traced from grid_starts_ only for the path that begins there. False when none
-  // is added.
+  // The second pass's starts (decide()): adds to starts every node not a start yet (is_start) nor avoided (the
+  // search mask, may be null) whose cell the robot reaches over the strictly free cells, at the grid distance, and
+  // sets cells[n] to that cell (-1 elsewhere): the grid path from the robot to it is traced from grid_starts_ only
+  // for the path that begins there. False when none is added.
   bool gridStarts(const map::OccupancyGrid& occupancy, const Vec2& robot,
                   const std::vector<topology::LocalAreaNode>& nodes, const std::vector<std::uint8_t>& is_start,
-                  std::vector<topology::LocalArea::Start>& starts, std::vector<std::int64_t>& cells);
+                  const std::vector<std::uint8_t>* avoid, std::vector<topology::LocalArea::Start>& starts,
+                  std::vector<std::int64_t>& cells);
 
   Params params_;
   std::optional<Vec2> last_frontier_;  // the frontier being driven to (reset when it is given up)
