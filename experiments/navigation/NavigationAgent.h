@@ -52,6 +52,7 @@ class NavigationAgent : public sim::Agent {
   std::vector<int> retiredSubmaps() const override { return map_->retiredThisFrame(); }
 
   HiTMap& map() { return *map_; }
+  const HiTMap& map() const { return *map_; }
   const planners::Plan& lastPlan() const { return plan_; }
   double planningMs() const { return planning_ms_; }  // the last step's planner time
   planners::LocalController::Status lastControl() const { return control_; }

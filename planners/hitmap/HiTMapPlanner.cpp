@@ -16,6 +16,7 @@ namespace hitmap::planners {
 namespace {
 constexpr double kSameNodeM = 0.15;    // half the paper's 0.3 m lattice
 constexpr double kStallRadiusM = 0.3;  // as the view planners' MotionWatch
+constexpr double kMinInitialTurnRad = 0.01;  // a frame's turn below this ends Params::initial_turn_rad
 constexpr std::size_t kMaxPins = 3;    // routes' submaps pinned at once (the newest)
 
 // The rest of `path` from the robot on: from the waypoint after the path point nearest to the robot.
@@ -65,6 +66,8 @@ HiTMapPlanner::HiTMapPlanner(const Params& p)
     throw Error("HiTMapPlanner: avoid_ahead_m and avoid_radius_m must be finite and >= 0");
   if (p.hold_frames < 0 || p.look_frames < 0 || p.detour_frames < 0)
     throw Error("HiTMapPlanner: hold_frames, look_frames and detour_frames must be >= 0");
+  if (!(p.initial_turn_rad >= 0.0) || !std::isfinite(p.initial_turn_rad))
+    throw Error("HiTMapPlanner: initial_turn_rad must be finite and >= 0");
   if (!(p.detour_m > 0.0) || !std::isfinite(p.detour_m)) throw Error("HiTMapPlanner: detour_m must be finite and > 0");
   if (!(p.give_up_radius_m >= 0.0) || !std::isfinite(p.give_up_radius_m))
     throw Error("HiTMapPlanner: give_up_radius_m must be finite and >= 0");
@@ -84,6 +87,8 @@ void bindParams(io::ParamTable& t, const std::string& prefix, HiTMapPlanner::Par
   HITMAP_PARAM(t, prefix, p, give_up_radius_m, "frontier nodes this near a given-up one are not chosen again");
   HITMAP_PARAM(t, prefix, p, arrive_radius_m, "the chosen frontier is given up once the robot is this near it");
   HITMAP_PARAM(t, prefix, p, look_frames, "frames the robot turns to look when its path is cut at hidden cells beside it");
+  HITMAP_PARAM(t, prefix, p, initial_turn_rad,
+               "the robot turns on the spot this much before its first choice (0: off; not the paper's)");
   HITMAP_PARAM(
       t, prefix, p, detour_frames,
       "frames the plans begin with a path over the local map's cells after one was cut beside the robot (0: off)");
@@ -110,6 +115,19 @@ Plan HiTMapPlanner::step(const PlannerInput& in) {
   return plan;
 }
 
+bool HiTMapPlanner::initialTurn(double yaw) {
+  if (initial_turn_done_) return false;
+  if (initial_yaw_) {
+    const double turned = std::abs(wrapAngle(yaw - *initial_yaw_));
+    initial_turned_rad_ += turned;
+    // A robot that did not turn in the last frame (held, or wheels stuck) stops trying.
+    if (turned < kMinInitialTurnRad) initial_turn_done_ = true;
+  }
+  initial_yaw_ = yaw;
+  if (initial_turned_rad_ >= params_.initial_turn_rad) initial_turn_done_ = true;
+  return !initial_turn_done_;
+}
+
 Plan HiTMapPlanner::decide(const PlannerInput& in) {
   Plan plan;
   plan.mode = "none";
@@ -125,6 +143,8 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
   blocked_ = in.last_control.status == Control::Blocked ? blocked_ + 1 : 0;
   bool stopped_at_cut = in.last_control.cut && in.last_control.status == Control::Reached;
   const Vec2 robot = in.T_O_B.translation();
+  // Params::initial_turn_rad: the turn so far is counted every frame; the robot turns instead of exploring below.
+  const bool initial_turn = initialTurn(in.T_O_B.yaw);
   const bool cut_beside = stopped_at_cut && (in.last_control.cut_at_O - robot).norm() <= kStallRadiusM;
   // Cut beside the robot on a plan that did not detour: the next plans do (Params::detour_frames), and the cut
   // counts for nothing yet.
@@ -302,10 +322,17 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
         if (goal_node >= 0) plan.waypoints_O.push_back(in.goal_O);
         plan.mode = "backtrace";
         backtracing_ = true;
-        if (!plan.waypoints_O.empty()) return plan;
+        if (!plan.waypoints_O.empty()) {
+          initial_turn_done_ = true;  // the goal is known: nothing to look round for
+          return plan;
+        }
         plan.mode = "none";
         backtracing_ = false;
       }
+    }
+    if (initial_turn) {
+      plan.mode = "look";  // no waypoints: the agent turns on the spot
+      return plan;
     }
 
     // Explore: the frontier utility over the local area's reachable frontier nodes and the frozen frontier vertices

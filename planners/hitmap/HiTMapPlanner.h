@@ -98,6 +98,12 @@ class HiTMapPlanner : public ExplorationPlanner {
     // When the controller cut the path at hidden cells right beside the robot, it first turns on the spot (an empty
     // plan) for up to look_frames frames to see them, then gives the frontier up.
     int look_frames = 8;
+    // Not the paper's: before its first choice of a frontier the robot turns on the spot (empty plans) until its
+    // heading has turned this much in all (0: off), or a frame in which it did not turn; a goal known meanwhile
+    // (backtrace) ends the turn. A forward camera sees only its field of view: the frontiers beside and behind
+    // the start would otherwise be cleared one drive at a time (in the bug trap's pocket the robot crossed the
+    // pocket twice before it left). One turn is 2 pi.
+    double initial_turn_rad = 2.0 * 3.14159265358979323846;
     // Before that: when the cut lies right beside the robot, the plans of the next detour_frames frames (0: off)
     // begin with a path over the local map's cells (cautious mask) to their first waypoint detour_m on. A frozen
     // roadmap edge through a door two cells wide on the current map clips a jamb's margin as the map draws it now,
@@ -134,6 +140,9 @@ class HiTMapPlanner : public ExplorationPlanner {
     detour_until_ = 0;
     detoured_ = false;
     walls_.clear();
+    initial_turned_rad_ = 0.0;
+    initial_turn_done_ = false;
+    initial_yaw_.reset();
   }
   std::size_t memoryBytes() const override { return known_walls_ ? walls_.memoryBytes() : 0; }
   PlannerTimes lastTimes() const override { return times_; }
@@ -146,6 +155,7 @@ class HiTMapPlanner : public ExplorationPlanner {
 
  private:
   Plan decide(const PlannerInput& input);  // step() less remembering the plan it returns
+  bool initialTurn(double yaw);            // Params::initial_turn_rad: counts the turn; true while it is not done
   struct Candidate {
     Vec2 position_O = Vec2::Zero();
     std::uint32_t node = 0;  // in the local area, or LocalArea::kNoNode for a far one
@@ -197,6 +207,10 @@ class HiTMapPlanner : public ExplorationPlanner {
   GridSearch detour_search_;
   GridSearch grid_starts_;  // the second pass's distance field, valid for the rest of decide()
   Vec2 look_spot_ = Vec2::Zero();
+  // Params::initial_turn_rad: the heading's turn so far, done, and the last frame's heading.
+  double initial_turned_rad_ = 0.0;
+  bool initial_turn_done_ = false;
+  std::optional<double> initial_yaw_;
   bool known_walls_ = false;     // goal_distance == "known_walls"
   ObstacleMemory walls_;
   PlannerTimes times_;
