@@ -25,7 +25,7 @@ namespace hitmap::planners {
 // out to the nearest free cell first. Frontier nodes nearer than min_frontier_distance_m are skipped, except the
 // one being driven to. The candidates are tried in the order of U until one has a way (a far frontier's route may
 // have no exit from the local area this frame). No node or no frontier reachable: an empty plan (the robot turns on
-// the spot).
+// the spot). Before the first frontier is chosen the robot turns once on the spot (Params::initial_turn_rad).
 // Two levels, as the paper's: the local area (current submap, its topological neighbours, the submaps in the
 // local map's window, the live roadmap) is searched from the robot's nodes in full; a target beyond it (the goal
 // near a vertex of a far submap, a frozen frontier vertex there) is reached through the ComponentGraph - the
