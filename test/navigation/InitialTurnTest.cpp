@@ -1,8 +1,8 @@
 // HiTMapPlanner::Params::initial_turn_rad (not the paper's): before its first choice the robot turns on the spot
 // until its heading has turned that much, so that the forward camera has seen the ground all round the start. In
 // the bug trap's pocket that is the frontiers behind and beside the start, which the robot otherwise cleared one
-// drive at a time (README, section Navigation, "The initial turn"). Ground truth: the simulator's pose (noise-free odometry),
-// the agent's commands, and the start's surroundings, all floor within 1.5 m in scene:bugtrap.
+// drive at a time (README, section Navigation, "The initial turn"). Ground truth: the simulator's pose (noise-free
+// odometry), the agent's commands, and the start's surroundings, all floor within 1.5 m in scene:bugtrap.
 #include <gtest/gtest.h>
 
 #include <cmath>
