@@ -20,5 +20,5 @@ worlds:
     via: [[20.5, 2], [20.5, 23.5], [2, 23.5], [2, 4], [2, 45.5], [20.5, 45.5]]
     goal: [20.5, 26]
 planners:
-  - {name: hitmap, set: {hitmap.initial_turn_rad: 0}}  # the lidar sees all round: no initial turn
+  - hitmap
   - gem_costmap

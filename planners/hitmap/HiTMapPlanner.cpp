@@ -1,6 +1,7 @@
 #include "hitmap/planners/hitmap/HiTMapPlanner.h"
 
 #include <algorithm>
+#include <bitset>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -18,6 +19,23 @@ constexpr double kSameNodeM = 0.15;    // half the paper's 0.3 m lattice
 constexpr double kStallRadiusM = 0.3;  // as the view planners' MotionWatch
 constexpr double kMinInitialTurnRad = 0.01;  // a frame's turn below this ends Params::initial_turn_rad
 constexpr std::size_t kMaxPins = 3;    // routes' submaps pinned at once (the newest)
+
+// The points of `cloud_S` (in O by T_O_S) fill every one of kBearingBins bearings around `robot`.
+constexpr int kBearingBins = 36;
+bool seesAllRound(const pcl::PointCloud<pcl::PointXYZ>& cloud_S, const Iso3& T_O_S, const Vec2& robot) {
+  std::bitset<kBearingBins> bins;
+  const Eigen::Matrix3f R = T_O_S.linear().cast<float>();
+  const Eigen::Vector3f t = T_O_S.translation().cast<float>();
+  for (const auto& p : cloud_S.points) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    const Eigen::Vector3f q = R * Eigen::Vector3f(p.x, p.y, p.z) + t;
+    const double bearing = std::atan2(q.y() - robot.y(), q.x() - robot.x());  // [-pi, pi]
+    const int bin = std::min(kBearingBins - 1, static_cast<int>((bearing + M_PI) / (2.0 * M_PI) * kBearingBins));
+    bins.set(static_cast<std::size_t>(bin));
+    if (bins.all()) return true;
+  }
+  return false;
+}
 
 // The rest of `path` from the robot on: from the waypoint after the path point nearest to the robot.
 std::vector<Vec2> remainingPath(const std::vector<Vec2>& path, const Vec2& robot) {
@@ -115,8 +133,15 @@ Plan HiTMapPlanner::step(const PlannerInput& in) {
   return plan;
 }
 
-bool HiTMapPlanner::initialTurn(double yaw) {
+bool HiTMapPlanner::initialTurn(const PlannerInput& in) {
   if (initial_turn_done_) return false;
+  const double yaw = in.T_O_B.yaw;
+  // A sensor that sees all round (a lidar) has nothing to turn for: its first frame's points lie in every one of
+  // kBearingBins bearings around the robot, where a camera's fill a few.
+  if (!initial_yaw_ && in.cloud_S != nullptr && seesAllRound(*in.cloud_S, in.T_O_S, in.T_O_B.translation())) {
+    initial_turn_done_ = true;
+    return false;
+  }
   if (initial_yaw_) {
     const double turned = std::abs(wrapAngle(yaw - *initial_yaw_));
     initial_turned_rad_ += turned;
@@ -144,7 +169,7 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
   bool stopped_at_cut = in.last_control.cut && in.last_control.status == Control::Reached;
   const Vec2 robot = in.T_O_B.translation();
   // Params::initial_turn_rad: the turn so far is counted every frame; the robot turns instead of exploring below.
-  const bool initial_turn = initialTurn(in.T_O_B.yaw);
+  const bool initial_turn = initialTurn(in);
   const bool cut_beside = stopped_at_cut && (in.last_control.cut_at_O - robot).norm() <= kStallRadiusM;
   // Cut beside the robot on a plan that did not detour: the next plans do (Params::detour_frames), and the cut
   // counts for nothing yet.

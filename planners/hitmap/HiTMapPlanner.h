@@ -100,9 +100,10 @@ class HiTMapPlanner : public ExplorationPlanner {
     int look_frames = 8;
     // Not the paper's: before its first choice of a frontier the robot turns on the spot (empty plans) until its
     // heading has turned this much in all (0: off), or a frame in which it did not turn; a goal known meanwhile
-    // (backtrace) ends the turn. A forward camera sees only its field of view: the frontiers beside and behind
-    // the start would otherwise be cleared one drive at a time (in the bug trap's pocket the robot crossed the
-    // pocket twice before it left). One turn is 2 pi.
+    // (backtrace) ends the turn, and a first frame whose points lie all round the robot (a lidar) skips it. A
+    // forward camera sees only its field of view: the frontiers beside and behind the start would otherwise be
+    // cleared one drive at a time (in the bug trap's pocket the robot crossed the pocket twice before it left).
+    // One turn is 2 pi.
     double initial_turn_rad = 2.0 * 3.14159265358979323846;
     // Before that: when the cut lies right beside the robot, the plans of the next detour_frames frames (0: off)
     // begin with a path over the local map's cells (cautious mask) to their first waypoint detour_m on. A frozen
@@ -155,7 +156,7 @@ class HiTMapPlanner : public ExplorationPlanner {
 
  private:
   Plan decide(const PlannerInput& input);  // step() less remembering the plan it returns
-  bool initialTurn(double yaw);            // Params::initial_turn_rad: counts the turn; true while it is not done
+  bool initialTurn(const PlannerInput& in);  // Params::initial_turn_rad: counts the turn; true while not done
   struct Candidate {
     Vec2 position_O = Vec2::Zero();
     std::uint32_t node = 0;  // in the local area, or LocalArea::kNoNode for a far one

@@ -15,6 +15,7 @@
 
 #include "hitmap/common/Pose2.h"
 #include "hitmap/navigation/NavigationAgent.h"
+#include "hitmap/navigation/RunConfig.h"
 #include "hitmap/planners/hitmap/HiTMapPlanner.h"
 #include "hitmap/sim/Episode.h"
 #include "hitmap/world/WorldLoader.h"
@@ -73,29 +74,39 @@ class Recorder : public hitmap::test::AgentTap {
   std::uint32_t held_frames_;
 };
 
-// The bug trap's own query, or from its start to `goal` when given.
-std::vector<Recorder::Frame> firstFrames(double initial_turn_rad, std::uint32_t held_frames = 0,
-                                         std::optional<Vec2> goal = std::nullopt,
-                                         hitmap::sim::EpisodeResult* result = nullptr) {
+// The bug trap's own query, or from its start to `goal` when given; the depth camera, or the lidar.
+struct TurnRun {
+  double initial_turn_rad = 2.0 * M_PI;
+  std::uint32_t held_frames = 0;
+  std::optional<Vec2> goal;
+  bool lidar = false;
+};
+
+std::vector<Recorder::Frame> firstFrames(const TurnRun& run, hitmap::sim::EpisodeResult* result = nullptr) {
   const auto world = hitmap::world::loadWorld("scene:bugtrap");
   HiTMapPlanner::Params params;
-  params.initial_turn_rad = initial_turn_rad;
+  params.initial_turn_rad = run.initial_turn_rad;
   auto planner = std::make_unique<HiTMapPlanner>(params);
   const HiTMapPlanner& p = *planner;
-  hitmap::navigation::NavigationAgent agent(hitmap::test::simAgentConfig(), std::move(planner));
-  Recorder recorder(agent, p, held_frames);
-  hitmap::sim::EpisodeResult r;
-  if (goal) {
-    const auto& q = world.queries().front();
-    hitmap::sim::EpisodeParams ep;
-    ep.seed = 1;
-    ep.max_frames = static_cast<int>(kFrames);
-    r = hitmap::sim::runEpisode(world, Pose2(q.start.x(), q.start.y(), q.start_yaw), *goal, recorder, ep);
-  } else {
-    r = hitmap::test::runQuery(world, recorder, 1, static_cast<int>(kFrames));
-  }
+  // The lidar with the real profile's agent (its 15 m window, and the ground it assumes in the lidar's blind disc).
+  hitmap::navigation::NavigationAgent agent(
+      run.lidar ? hitmap::navigation::runProfile("real").agent : hitmap::test::simAgentConfig(), std::move(planner));
+  Recorder recorder(agent, p, run.held_frames);
+  const auto& q = world.queries().front();
+  hitmap::sim::EpisodeParams ep;
+  ep.seed = 1;
+  ep.max_frames = static_cast<int>(kFrames);
+  ep.lidar = run.lidar;
+  const auto r = hitmap::sim::runEpisode(world, Pose2(q.start.x(), q.start.y(), q.start_yaw),
+                                         run.goal ? *run.goal : q.goal, recorder, ep);
   if (result) *result = r;
   return recorder.frames;
+}
+
+std::vector<Recorder::Frame> firstFrames(double initial_turn_rad) {
+  TurnRun run;
+  run.initial_turn_rad = initial_turn_rad;
+  return firstFrames(run);
 }
 
 // Frames from the first that look (no waypoints).
@@ -151,7 +162,9 @@ TEST(InitialTurn, HasSeenTheGroundAllRoundTheStartBeforeTheFirstChoice) {
 
 TEST(InitialTurn, EndsAfterAFrameInWhichTheRobotDidNotTurn) {
   SCOPED_TRACE("scene:bugtrap, seed 1, wheels held for 5 frames");
-  const auto frames = firstFrames(2.0 * M_PI, 5);
+  TurnRun run;
+  run.held_frames = 5;
+  const auto frames = firstFrames(run);
   // Frame 0 looks; in frame 1 the heading has not changed, so the planner chooses a frontier.
   EXPECT_EQ(lookFrames(frames), 1u);
   EXPECT_TRUE(frames[1].chosen);
@@ -166,12 +179,26 @@ TEST(InitialTurn, OffChoosesInTheFirstFrame) {
 TEST(InitialTurn, AGoalKnownFromTheStartEndsIt) {
   SCOPED_TRACE("scene:bugtrap, seed 1, the goal 1.2 m ahead of the start (7.5, 4.5), facing it");
   hitmap::sim::EpisodeResult r;
-  const auto frames = firstFrames(2.0 * M_PI, 0, Vec2(7.5, 5.7), &r);
+  TurnRun run;
+  run.goal = Vec2(7.5, 5.7);
+  const auto frames = firstFrames(run, &r);
   ASSERT_EQ(r.termination, hitmap::sim::Termination::Goal) << hitmap::sim::terminationName(r.termination);
   // The first frame's map holds a roadmap node near the goal: the planner backtraces at once, and the whole run
   // takes fewer frames than the turn alone would (14).
   EXPECT_EQ(lookFrames(frames), 0u);
   EXPECT_LT(frames.size(), 14u);
+}
+
+TEST(InitialTurn, ALidarThatSeesAllRoundSkipsIt) {
+  SCOPED_TRACE("scene:bugtrap, seed 1, the lidar (360 deg) and the real profile's agent");
+  TurnRun run;
+  run.lidar = true;
+  const auto frames = firstFrames(run);
+  ASSERT_FALSE(frames.empty());
+  EXPECT_EQ(lookFrames(frames), 0u);
+  EXPECT_TRUE(frames[0].chosen);
+  // Its first frame has already seen the ground all round the start, as the camera has only after the turn.
+  EXPECT_GT(frames[0].known_fraction, 0.9);
 }
 
 TEST(InitialTurn, RefusesANegativeOrNonFiniteTurn) {
