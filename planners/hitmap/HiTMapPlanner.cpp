@@ -24,11 +24,9 @@ constexpr std::size_t kMaxPins = 3;    // routes' submaps pinned at once (the ne
 constexpr int kBearingBins = 36;
 bool seesAllRound(const pcl::PointCloud<pcl::PointXYZ>& cloud_S, const Iso3& T_O_S, const Vec2& robot) {
   std::bitset<kBearingBins> bins;
-  const Eigen::Matrix3f R = T_O_S.linear().cast<float>();
-  const Eigen::Vector3f t = T_O_S.translation().cast<float>();
   for (const auto& p : cloud_S.points) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
-    const Eigen::Vector3f q = R * Eigen::Vector3f(p.x, p.y, p.z) + t;
+    const Eigen::Vector3d q = T_O_S * Eigen::Vector3d(p.x, p.y, p.z);
     const double bearing = std::atan2(q.y() - robot.y(), q.x() - robot.x());  // [-pi, pi]
     const int bin = std::min(kBearingBins - 1, static_cast<int>((bearing + M_PI) / (2.0 * M_PI) * kBearingBins));
     bins.set(static_cast<std::size_t>(bin));

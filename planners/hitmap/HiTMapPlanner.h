@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -104,7 +105,7 @@ class HiTMapPlanner : public ExplorationPlanner {
     // forward camera sees only its field of view: the frontiers beside and behind the start would otherwise be
     // cleared one drive at a time (in the bug trap's pocket the robot crossed the pocket twice before it left).
     // One turn is 2 pi.
-    double initial_turn_rad = 2.0 * 3.14159265358979323846;
+    double initial_turn_rad = 2.0 * M_PI;
     // Before that: when the cut lies right beside the robot, the plans of the next detour_frames frames (0: off)
     // begin with a path over the local map's cells (cautious mask) to their first waypoint detour_m on. A frozen
     // roadmap edge through a door two cells wide on the current map clips a jamb's margin as the map draws it now,
