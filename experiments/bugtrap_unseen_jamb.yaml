@@ -2,10 +2,11 @@
 # min_frontier_distance_m in the bug trap, the controller's rules for unseen space (keep_disc_off_unknown and
 # leave_hidden_margin, with the square test of controller.body_radius_m since stop 22) off (the default) and on.
 # Collisions: the robot turning into the goal box's door clips its east jamb, a wall end it never had in view
-# (Unknown and not looked over, so the cautious mask lets the disc over it). 27 x 2 = 54 runs, about 30 s with
-# --jobs 2. README section "The bug trap, every planner" has the numbers.
+# (Unknown and not looked over, so the cautious mask lets the disc over it). hitmap_look turns the robot to look at
+# such cells first (controller.look_before_unknown, stop 29). 27 x 3 = 81 runs, about 45 s with --jobs 2. README
+# section "The bug trap, every planner" has the numbers.
 name: bugtrap_unseen_jamb
-description: HiTMap's three-term utility in the bug trap, the controller keeping its disc off Unknown cells or not
+description: HiTMap's three-term utility in the bug trap, the controller keeping its disc off Unknown cells, looking at them first, or neither
 profile: sim
 max_frames: 1500
 seeds: [1]
@@ -18,6 +19,7 @@ planners:
   - hitmap
   - {name: hitmap, label: hitmap_keep_off_unknown,
      set: {controller.keep_disc_off_unknown: true, controller.leave_hidden_margin: true}}
+  - {name: hitmap, label: hitmap_look, set: {controller.look_before_unknown: true}}
 grid:
   hitmap.w_l: [0.25, 0.5, 1.0]
   hitmap.w_r: [0.0, 0.5, 1.0]

@@ -37,6 +37,8 @@ RunConfig runProfile(const std::string& name) {
   // either (the bug trap's unseen jamb: 0.201 m at the samples, a collision in between; stop 23). They are off by
   // default (controller.keep_disc_off_unknown, keep_body_off_obstacles).
   c.agent.controller.body_radius_m = c.episode.robot.radius_m + 0.02;
+  c.agent.controller.view_half_angle_rad = c.episode.lidar ? M_PI : 0.5 * c.episode.camera.hfov_rad;
+  c.agent.controller.view_min_range_m = c.episode.lidar ? 0.0 : c.episode.camera.min_range_m;
   c.episode.max_frames = 1500;
   return c;
 }
@@ -64,6 +66,9 @@ RunConfigBinding::RunConfigBinding(io::ParamTable& t, RunConfig& c) : sensor_(c.
   HITMAP_PARAM(t, ctl, pc, keep_disc_off_unknown, "the arc may not bring the disc over Unknown cells it is not over");
   HITMAP_PARAM(t, ctl, pc, body_radius_m,
                "the robot's disc for the square tests (keep_disc_off_unknown, keep_body_off_obstacles)");
+  HITMAP_PARAM(t, ctl, pc, look_before_unknown,
+               "Unknown cells the path's disc covers out of the sensor's view: turn on the spot to them first");
+  HITMAP_PARAM(t, ctl, pc, look_path_m, "... along this much of the path");
   HITMAP_PARAM(t, ctl, pc, keep_body_off_obstacles,
                "the arc keeps the body off the obstacle cells' squares, not only the centre off the mask");
   t.addChoice("controller.type", &c.agent.controller_type, {"pure_pursuit", "rollout"},
@@ -101,7 +106,14 @@ RunConfigBinding::RunConfigBinding(io::ParamTable& t, RunConfig& c) : sensor_(c.
   sim::bindParams(t, "episode.recognizer", e.recognizer);
 }
 
-void RunConfigBinding::applyTo(RunConfig& config) const { config.episode.lidar = sensor_ == "lidar"; }
+void RunConfigBinding::applyTo(RunConfig& config) const {
+  config.episode.lidar = sensor_ == "lidar";
+  // The controller's view (look_before_unknown) is the sensor's: the camera's field of view and near limit; the
+  // lidar sees all round.
+  auto& ctl = config.agent.controller;
+  ctl.view_half_angle_rad = config.episode.lidar ? M_PI : 0.5 * config.episode.camera.hfov_rad;
+  ctl.view_min_range_m = config.episode.lidar ? 0.0 : config.episode.camera.min_range_m;
+}
 
 std::string plannerKeyPrefix(const std::string& planner) {
   std::string key;

@@ -13,6 +13,8 @@ namespace hitmap::planners {
 
 namespace {
 
+constexpr double kLookMarginRad = 0.1;  // look_before_unknown turns this far past the edge of the view
+
 // Squared distance from p to the square of side `side` centred at c.
 double squaredDistanceToSquare(const Vec2& p, const Vec2& c, double side) {
   return ((p - c).cwiseAbs() - Vec2(0.5 * side, 0.5 * side)).cwiseMax(0.0).squaredNorm();
@@ -54,6 +56,10 @@ PurePursuitController::PurePursuitController(const Params& p) : params_(p) {
   requireNonNegative(p.near_radius_m, "near_radius_m");
   requireNonNegative(p.start_free_radius_m, "start_free_radius_m");
   requireNonNegative(p.body_radius_m, "body_radius_m");
+  requireNonNegative(p.view_min_range_m, "view_min_range_m");
+  requireNonNegative(p.look_path_m, "look_path_m");
+  if (!(p.view_half_angle_rad > 0.0) || !(p.view_half_angle_rad <= M_PI))
+    throw Error("PurePursuitController: view_half_angle_rad must be in (0, pi]");
 }
 
 bool PurePursuitController::arcIsFree(const Pose2& T_O_B, double v, double w, double duration_s,
@@ -126,10 +132,11 @@ bool isUnknownHole(const map::OccupancyGrid& map, int ix, int iy) {
   return unknown < 3;
 }
 
-}  // namespace
-
-bool PurePursuitController::sweepsUnknown(const map::OccupancyGrid& map, const Vec2& from_O, const Vec2& p_O,
-                                          double body_radius_m) {
+// Calls f(cell centre) for each Unknown cell, not a hole, that the disc at p_O covers and the disc at from_O does
+// not (sweepsUnknown's cells) until f returns true; returns whether it did, or true when p_O is off the window.
+template <typename F>
+bool forEachSweptUnknown(const map::OccupancyGrid& map, const Vec2& from_O, const Vec2& p_O, double body_radius_m,
+                         F&& f) {
   const map::WindowGrid& g = map.grid;
   const double r = map.robot_radius_m, r2 = r * r, b2 = body_radius_m * body_radius_m;
   int cx = 0, cy = 0;
@@ -144,9 +151,48 @@ bool PurePursuitController::sweepsUnknown(const map::OccupancyGrid& map, const V
     for (int ix = std::max(0, cx - reach); ix <= std::min(g.size - 1, cx + reach); ++ix) {
       if (map.classes[g.index(ix, iy)] != map::CellClass::Unknown) continue;
       const Vec2 c = g.cellCenter(ix, iy);
-      if (covers(p_O, c) && !covers(from_O, c) && !isUnknownHole(map, ix, iy)) return true;
+      if (covers(p_O, c) && !covers(from_O, c) && !isUnknownHole(map, ix, iy) && f(c)) return true;
     }
   return false;
+}
+
+}  // namespace
+
+bool PurePursuitController::sweepsUnknown(const map::OccupancyGrid& map, const Vec2& from_O, const Vec2& p_O,
+                                          double body_radius_m) {
+  return forEachSweptUnknown(map, from_O, p_O, body_radius_m, [](const Vec2&) { return true; });
+}
+
+double PurePursuitController::unseenAlongPath(const Vec2& robot, double yaw, const std::vector<Vec2>& path,
+                                              const map::OccupancyGrid& map) const {
+  if (params_.view_half_angle_rad >= M_PI || path.size() < 2) return 0.0;
+  const double min_range2 = params_.view_min_range_m * params_.view_min_range_m;
+  double bearing = 0.0;
+  const auto unseen = [&](const Vec2& c) {
+    const Vec2 d = c - robot;
+    if (d.squaredNorm() < min_range2) return false;  // the sensor could not see it from here, whatever the heading
+    const double b = wrapAngle(std::atan2(d.y(), d.x()) - yaw);
+    if (std::abs(b) <= params_.view_half_angle_rad) return false;
+    bearing = b;
+    return true;
+  };
+  // The path from the point nearest to the robot on, every check_step_m up to look_path_m along it.
+  const PathPoint nearest = nearestOnPath(path, robot);
+  double along = 0.0;
+  for (std::size_t i = nearest.segment; i + 1 < path.size() && along < params_.look_path_m; ++i) {
+    const Vec2 a = i == nearest.segment ? Vec2(path[i] + nearest.t * (path[i + 1] - path[i])) : path[i];
+    const Vec2 d = path[i + 1] - a;
+    const double length = d.norm();
+    const int steps = std::max(1, static_cast<int>(std::ceil(length / params_.check_step_m)));
+    for (int k = 1; k <= steps && along + length * k / steps <= params_.look_path_m; ++k) {
+      const Vec2 p = a + d * (static_cast<double>(k) / steps);
+      int ix = 0, iy = 0;
+      if (!map.grid.cellOf(p, ix, iy)) return 0.0;  // beyond the window the map says nothing
+      if (forEachSweptUnknown(map, robot, p, params_.body_radius_m, unseen)) return bearing;
+    }
+    along += length;
+  }
+  return 0.0;
 }
 
 int PurePursuitController::firstCut(const map::OccupancyGrid& map, const Vec2& robot, double unjudged_m, const Vec2& a,
@@ -239,6 +285,18 @@ PurePursuitController::Command PurePursuitController::compute(const Pose2& T_O_B
     c.status = status;
     return c;
   };
+  // look_before_unknown: Unknown cells the disc would sweep along the next look_path_m of the path, out of the
+  // sensor's view, make the robot turn on the spot towards them first.
+  if (params_.look_before_unknown) {
+    const double unseen = unseenAlongPath(robot, T_O_B.yaw, path, map);
+    if (unseen != 0.0) {
+      const double turn = std::abs(unseen) - params_.view_half_angle_rad + kLookMarginRad;
+      c.v_mps = 0.0;
+      c.w_rps = std::copysign(std::clamp(params_.turn_gain * turn, params_.blocked_turn_rps, w_max), unseen);
+      c.status = Status::Following;
+      return c;
+    }
+  }
   // The full lookahead point first, then nearer ones: a path that bends within the lookahead (round a pillar, into
   // a door) is followed to the bend instead of turning towards a point beyond it, into the corner.
   const Vec2 full_target = pointAhead(params_.lookahead_m);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 #include "hitmap/common/Pose2.h"
@@ -50,7 +51,7 @@ namespace hitmap::planners {
 // inflated margin of an obstacle, or the map changed around it), the arc's first start_free_radius_m are not
 // checked, so that it can move out instead of being stranded; on free space every point is checked.
 //
-// Two rules for unseen space (README section Navigation):
+// Three rules for unseen space (README section Navigation):
 // - leave_hidden_margin (on by default since stop 25): when the robot's cell is strictly but not cautiously free (a
 //   hidden cell turned up beside it after it arrived), its first start_free_radius_m are checked against the strict
 //   mask only, the arc must end cautious-free, and the path is not cut within them. Without it such a robot's path
@@ -62,6 +63,12 @@ namespace hitmap::planners {
 //   cover where the robot stands, gaps of at most three cells in the floor hits excepted. The cautious mask ignores
 //   Unknown cells no ray looked over, and a wall end beside the camera's field of view is such a cell until seen: a
 //   robot turning into a door past it hit the jamb (bug trap, goal box door).
+// - look_before_unknown (off: it removes those collisions, but turns the view planners' runs elsewhere, README): before
+//   anything is driven, when the disc along the next look_path_m of the path would cover Unknown cells (holes
+//   excepted) that it does not cover now, lying outside the sensor's view about the heading and no nearer than the
+//   sensor's near limit, the robot turns on the spot towards the first such cell, to a tenth of a radian inside the
+//   view: the camera then sees the wall end before the robot turns into the door past it. Cells nearer than the
+//   near limit are left to the rules above (turning would not show them).
 //
 // Life cycle: stateless apart from Params; compute() once per frame.
 class PurePursuitController : public LocalController {
@@ -98,6 +105,14 @@ class PurePursuitController : public LocalController {
     // planners' paths are planned on the centre masks, and a controller that refuses what they plan ends in
     // deadlocks at door jambs (a rooms episode `stuck`, StallRuleTest's).
     bool keep_body_off_obstacles = false;
+    // true: when the disc along the next look_path_m of the path would cover Unknown cells it does not cover now,
+    // lying outside the sensor's view (view_half_angle_rad about the heading) and no nearer than view_min_range_m,
+    // the robot first turns on the spot towards them (class comment). The view is the sensor's: `hitmap navigate`
+    // sets it from the camera (a half angle of pi, a sensor that sees all round, leaves the rule nothing to do).
+    bool look_before_unknown = false;
+    double look_path_m = 0.8;
+    double view_half_angle_rad = M_PI;
+    double view_min_range_m = 0.0;
   };
 
   // Throws hitmap::Error naming the first invalid parameter.
@@ -114,6 +129,12 @@ class PurePursuitController : public LocalController {
   // True when the disc at p_O covers an Unknown cell that the disc at from_O does not cover (holes excepted, class
   // comment), or p_O lies outside the window. Covered: the cell's centre within map.robot_radius_m, or, with
   // body_radius_m > 0, its square nearer than body_radius_m (what the centres miss at a cell's corner).
+  // The bearing from `yaw` (signed) of the first Unknown cell that the disc along path_O's next look_path_m, from
+  // the point nearest to `robot` on, covers and does not cover at `robot` (holes excepted, as sweepsUnknown), lying
+  // outside view_half_angle_rad and at least view_min_range_m from the robot; 0 when there is none.
+  double unseenAlongPath(const Vec2& robot, double yaw, const std::vector<Vec2>& path_O,
+                         const map::OccupancyGrid& map) const;
+
   static bool sweepsUnknown(const map::OccupancyGrid& map, const Vec2& from_O, const Vec2& p_O,
                             double body_radius_m = 0.0);
 

@@ -385,3 +385,71 @@ TEST(PurePursuitController, GoesThroughANarrowDoorFromEveryStartAroundIt) {
       }
   EXPECT_EQ(starts, 6264);
 }
+
+TEST(PurePursuitController, LooksAtUnknownCellsOnItsWayThatLieOutOfViewBeforeDrivingOverThem) {
+  // A robot at the origin facing +x; the path turns left into a door whose east jamb (x 0.3-0.5, y 0.5-0.7) is
+  // Unknown: it lies beside a 77 deg camera's view (51-62 deg off the heading, 0.65-0.79 m away). With
+  // look_before_unknown the robot first turns on the spot to the left, until those cells lie inside the view; once
+  // they are seen (here: drawn known), or within the view, it drives. Cells nearer than the camera's 0.4 m cannot be
+  // seen by turning and do not stop it.
+  const auto jamb = [](bool seen) {
+    return hitmap::test::makeMap(
+        70, kRes, Vec2i(-25, -25),
+        [seen](int gx, int gy) {
+          const bool cell = gx >= 3 && gx <= 4 && gy >= 5 && gy <= 6;
+          return cell && !seen ? CellClass::Unknown : CellClass::Traversable;
+        },
+        0.27, /*unknown_hidden=*/false);
+  };
+  const auto unseen = jamb(false), seen = jamb(true);
+  const std::vector<Vec2> path{{0.0, 0.0}, {0.2, 0.1}, {0.2, 1.5}};
+  PurePursuitController::Params look;
+  look.look_before_unknown = true;
+  look.view_half_angle_rad = 0.5 * 77.0 * M_PI / 180.0;
+  look.view_min_range_m = 0.4;
+  const PurePursuitController looking(look), plain{PurePursuitController::Params{}};
+
+  const Pose2 start(0.0, 0.0, 0.0);
+  const double bearing = look.view_half_angle_rad;
+  ASSERT_GT(std::atan2(0.55, 0.35), bearing) << "the jamb's cells no longer lie out of view";
+  const auto first = looking.compute(start, path, unseen);
+  EXPECT_EQ(first.status, Status::Following);
+  EXPECT_EQ(first.v_mps, 0.0);
+  EXPECT_GT(first.w_rps, 0.0);  // to the left, where the cells are
+  EXPECT_GT(looking.unseenAlongPath(start.translation(), start.yaw, path, unseen), bearing);
+  // Without the rule, on the map with the cells seen, or facing them, the robot drives.
+  EXPECT_GT(plain.compute(start, path, unseen).v_mps, 0.0);
+  EXPECT_GT(looking.compute(start, path, seen).v_mps, 0.0);
+  const Pose2 facing(0.0, 0.0, std::atan2(0.6, 0.4));
+  EXPECT_EQ(looking.unseenAlongPath(facing.translation(), facing.yaw, path, unseen), 0.0);
+  // Turning at the command's rate, the robot faces them within a few frames and then drives.
+  Pose2 pose = start;
+  int turned = 0;
+  for (; turned < 10; ++turned) {
+    const auto cmd = looking.compute(pose, path, unseen);
+    if (cmd.v_mps > 0.0) break;
+    pose = hitmap::planners::driveArc(pose, cmd.v_mps, cmd.w_rps, kFrameS);
+  }
+  EXPECT_GE(turned, 1);
+  EXPECT_LE(turned, 2);
+  // A sensor that sees all round (half angle pi) leaves nothing out of view.
+  PurePursuitController::Params all_round = look;
+  all_round.view_half_angle_rad = M_PI;
+  EXPECT_GT(PurePursuitController(all_round).compute(start, path, unseen).v_mps, 0.0);
+  // The blind zone: with a near limit beyond the jamb's cells, turning would not show them.
+  PurePursuitController::Params blind = look;
+  blind.view_min_range_m = 1.0;
+  EXPECT_GT(PurePursuitController(blind).compute(start, path, unseen).v_mps, 0.0);
+  // Bad views are refused by name.
+  PurePursuitController::Params bad = look;
+  bad.view_half_angle_rad = 0.0;
+  EXPECT_THROW(PurePursuitController{bad}, hitmap::Error);
+  bad = look;
+  bad.look_path_m = -1.0;
+  try {
+    PurePursuitController x(bad);
+    FAIL() << "look_path_m -1 accepted";
+  } catch (const hitmap::Error& err) {
+    EXPECT_NE(std::string(err.what()).find("look_path_m"), std::string::npos) << err.what();
+  }
+}

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <utility>
@@ -24,6 +25,9 @@ inline navigation::NavigationAgent::Params simAgentConfig() {
   // The controller's body for its square tests, as navigate sets it (the 0.2 m disc and a 0.02 m margin; they are
   // off by default).
   p.controller.body_radius_m = 0.2 + 0.02;
+  // The camera's view for controller.look_before_unknown (off by default), as navigate sets it.
+  p.controller.view_half_angle_rad = 0.5 * 77.0 * M_PI / 180.0;
+  p.controller.view_min_range_m = 0.4;
   return p;
 }
 
