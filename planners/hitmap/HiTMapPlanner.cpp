@@ -19,6 +19,8 @@ constexpr double kSameNodeM = 0.15;    // half the paper's 0.3 m lattice
 constexpr double kStallRadiusM = 0.3;  // as the view planners' MotionWatch
 constexpr double kMinInitialTurnRad = 0.01;  // a frame's turn below this ends Params::initial_turn_rad
 constexpr std::size_t kMaxPins = 3;    // routes' submaps pinned at once (the newest)
+constexpr double kTrailSpacingM = 0.3;     // Params::retreat_after_frames: the trail's spacing (the roadmap's)
+constexpr std::size_t kTrailPoints = 400;  // ... and its length (120 m; older points are dropped)
 
 // The points of `cloud_S` (in O by T_O_S) fill every one of kBearingBins bearings around `robot`.
 constexpr int kBearingBins = 36;
@@ -85,6 +87,9 @@ HiTMapPlanner::HiTMapPlanner(const Params& p)
   if (!(p.initial_turn_rad >= 0.0) || !std::isfinite(p.initial_turn_rad))
     throw Error("HiTMapPlanner: initial_turn_rad must be finite and >= 0");
   if (!(p.detour_m > 0.0) || !std::isfinite(p.detour_m)) throw Error("HiTMapPlanner: detour_m must be finite and > 0");
+  if (p.retreat_after_frames < 0) throw Error("HiTMapPlanner: retreat_after_frames must be >= 0");
+  if (!(p.retreat_m > 0.0) || !std::isfinite(p.retreat_m))
+    throw Error("HiTMapPlanner: retreat_m must be finite and > 0");
   if (!(p.give_up_radius_m >= 0.0) || !std::isfinite(p.give_up_radius_m))
     throw Error("HiTMapPlanner: give_up_radius_m must be finite and >= 0");
   if (!(p.arrive_radius_m >= 0.0) || !std::isfinite(p.arrive_radius_m))
@@ -116,6 +121,10 @@ void bindParams(io::ParamTable& t, const std::string& prefix, HiTMapPlanner::Par
   HITMAP_PARAM(t, prefix, p, avoid_radius_m, "nodes this near an avoided waypoint are avoided (every submap's)");
   HITMAP_PARAM(t, prefix, p, pin_frames, "frames the submap a route beyond the local area leads into stays merged");
   HITMAP_PARAM(t, prefix, p, hold_frames, "frames the last path is kept when its frontier drops out of the graph");
+  HITMAP_PARAM(
+      t, prefix, p, retreat_after_frames,
+      "frames with nothing to drive to before the robot drives back along its trail (0: off; not the paper's)");
+  HITMAP_PARAM(t, prefix, p, retreat_m, "... this far along it");
   t.addChoice(io::ParamTable::join(prefix, "goal_distance"), &p.goal_distance, {"euclidean", "known_walls"},
               "dist(frontier, goal): straight line (paper) or around the walls seen so far");
   HITMAP_PARAM(t, prefix, p, known_walls_cell_m, "known_walls: coarse cell of the seen-walls memory");
@@ -125,10 +134,41 @@ void bindParams(io::ParamTable& t, const std::string& prefix, HiTMapPlanner::Par
 
 Plan HiTMapPlanner::step(const PlannerInput& in) {
   Plan plan = decide(in);
+  retreatIfStuck(in.T_O_B.translation(), plan);
   detoured_ = in.frame < detour_until_ && plan.waypoints_O.size() >= 2;
   if (detoured_) detourNearRobot(in.map->occupancy(), plan.waypoints_O);
   last_plan_ = plan.waypoints_O;  // what the controller's next feedback, and the robot's motion, are about
   return plan;
+}
+
+void HiTMapPlanner::retreatIfStuck(const Vec2& robot, Plan& plan) {
+  if (params_.retreat_after_frames == 0) return;
+  const bool nothing = plan.waypoints_O.empty() && plan.mode == "none";
+  if (!nothing) {
+    nothing_frames_ = 0;
+    retreat_.clear();
+  }
+  // The way the robot came; not the way back (the trail is cut where a retreat ends).
+  if (retreat_.empty() && (trail_.empty() || (robot - trail_.back()).norm() >= kTrailSpacingM)) {
+    trail_.push_back(robot);
+    if (trail_.size() > kTrailPoints) trail_.erase(trail_.begin());
+  }
+  if (!nothing || ++nothing_frames_ <= params_.retreat_after_frames) return;
+  // A new retreat when none is under way or the last one arrived: back along the trail for retreat_m, the trail cut
+  // there so that the next one goes further back.
+  if (retreat_.empty() || (robot - retreat_.back()).norm() <= kStallRadiusM) {
+    retreat_.clear();
+    if (trail_.size() < 2) return;
+    retreat_.push_back(robot);
+    double along = 0.0;
+    while (trail_.size() > 1 && along < params_.retreat_m) {
+      trail_.pop_back();
+      along += (trail_.back() - retreat_.back()).norm();
+      retreat_.push_back(trail_.back());
+    }
+  }
+  plan.waypoints_O = remainingPath(retreat_, robot);
+  plan.mode = "retreat";
 }
 
 bool HiTMapPlanner::initialTurn(const PlannerInput& in) {

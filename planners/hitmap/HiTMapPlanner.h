@@ -113,6 +113,15 @@ class HiTMapPlanner : public ExplorationPlanner {
     // door. Only a plan cut beside the robot while detouring turns the robot to look.
     int detour_frames = 20;
     double detour_m = 1.0;
+    // Not the paper's, a recovery as move_base has them: when the planner has had nothing to drive to for
+    // retreat_after_frames frames in a row (one turn on the spot at the agent's 0.9 rad/s; 0: off), the robot
+    // drives back the way it came, retreat_m along its own trail, and plans again from there (and goes further back
+    // if it still finds nothing). The window moves with it, and what the roadmap lost where the robot stands (the
+    // edge through a door beyond the window's edge) is in the searches again. Without it the robot turned on the
+    // spot until the episode ended `stuck` (a room of `rooms` whose door lay just beyond the window), or for 78
+    // frames until a frontier turned up (RetreatTest).
+    int retreat_after_frames = 14;
+    double retreat_m = 2.5;
     // dist(F, goal): "euclidean" (paper) or "known_walls" (around the walls seen so far, ObstacleMemory).
     std::string goal_distance = "euclidean";
     double known_walls_cell_m = 0.3;        // ObstacleMemory's coarse cell
@@ -145,6 +154,9 @@ class HiTMapPlanner : public ExplorationPlanner {
     initial_turned_rad_ = 0.0;
     initial_turn_done_ = false;
     initial_yaw_.reset();
+    trail_.clear();
+    retreat_.clear();
+    nothing_frames_ = 0;
   }
   std::size_t memoryBytes() const override { return known_walls_ ? walls_.memoryBytes() : 0; }
   PlannerTimes lastTimes() const override { return times_; }
@@ -157,6 +169,9 @@ class HiTMapPlanner : public ExplorationPlanner {
 
  private:
   Plan decide(const PlannerInput& input);  // step() less remembering the plan it returns
+  // Params::retreat_after_frames: notes the robot's trail; replaces an empty plan of mode "none" by the way back
+  // once there has been nothing to drive to for that long.
+  void retreatIfStuck(const Vec2& robot, Plan& plan);
   bool initialTurn(const PlannerInput& in);  // Params::initial_turn_rad: counts the turn; true while not done
   struct Candidate {
     Vec2 position_O = Vec2::Zero();
@@ -213,6 +228,11 @@ class HiTMapPlanner : public ExplorationPlanner {
   double initial_turned_rad_ = 0.0;
   bool initial_turn_done_ = false;
   std::optional<double> initial_yaw_;
+  // Params::retreat_after_frames: the robot's positions every kTrailSpacingM (the newest last), the way back being
+  // driven (empty when none), and the frames in a row with nothing to drive to.
+  std::vector<Vec2> trail_;
+  std::vector<Vec2> retreat_;
+  int nothing_frames_ = 0;
   bool known_walls_ = false;     // goal_distance == "known_walls"
   ObstacleMemory walls_;
   PlannerTimes times_;
