@@ -37,6 +37,25 @@ bool seesAllRound(const pcl::PointCloud<pcl::PointXYZ>& cloud_S, const Iso3& T_O
   return false;
 }
 
+// A looked-over Unknown cell (hidden from a sensor that looked its way: beyond a drop) lies within the robot radius
+// and two cells of p_O (Params::look_frames: no look there).
+bool cutAtLookedOver(const HiTMap& map, const Vec2& p_O) {
+  const map::OccupancyGrid& occ = map.occupancy();
+  const auto& looked = map.mapper().lookedOver();
+  const map::WindowGrid& g = occ.grid;
+  const double r = occ.robot_radius_m + 2.0 * g.resolution_m;
+  int cx = 0, cy = 0;
+  if (!g.cellOf(p_O, cx, cy) || looked.size() != g.cellCount()) return false;
+  const int reach = static_cast<int>(std::ceil(r / g.resolution_m));
+  for (int iy = std::max(0, cy - reach); iy <= std::min(g.size - 1, cy + reach); ++iy)
+    for (int ix = std::max(0, cx - reach); ix <= std::min(g.size - 1, cx + reach); ++ix) {
+      const std::size_t i = g.index(ix, iy);
+      if (occ.classes[i] == map::CellClass::Unknown && looked[i] != 0 && (g.cellCenter(ix, iy) - p_O).norm() <= r)
+        return true;
+    }
+  return false;
+}
+
 // The rest of `path` from the robot on: from the waypoint after the path point nearest to the robot.
 std::vector<Vec2> remainingPath(const std::vector<Vec2>& path, const Vec2& robot) {
   const std::size_t seg = nearestOnPath(path, robot).segment;
@@ -108,6 +127,7 @@ void bindParams(io::ParamTable& t, const std::string& prefix, HiTMapPlanner::Par
   HITMAP_PARAM(t, prefix, p, give_up_radius_m, "frontier nodes this near a given-up one are not chosen again");
   HITMAP_PARAM(t, prefix, p, arrive_radius_m, "the chosen frontier is given up once the robot is this near it");
   HITMAP_PARAM(t, prefix, p, look_frames, "frames the robot turns to look when its path is cut at hidden cells beside it");
+  HITMAP_PARAM(t, prefix, p, look_at_drop_edges, "... also where the cut lies at looked-over cells (a drop's edge)");
   HITMAP_PARAM(t, prefix, p, initial_turn_rad,
                "the robot turns on the spot this much before its first choice (0: off; not the paper's)");
   HITMAP_PARAM(
@@ -217,13 +237,14 @@ Plan HiTMapPlanner::decide(const PlannerInput& in) {
   }
   // A path cut right at the robot (hidden cells beside it): turn on the spot to look at them first, for look_frames
   // frames at this spot, before the frontier is given up - the cells are often only out of the camera's view, and
-  // every other path from here would be cut the same way.
+  // every other path from here would be cut the same way. Not where the sensor looked over them (beyond a drop).
   if ((robot - look_spot_).norm() > kStallRadiusM) {
     looked_ = 0;
     look_spot_ = robot;
   }
   if (last_frontier_ && stopped_at_cut && (in.last_control.cut_at_O - robot).norm() <= kStallRadiusM &&
-      looked_ < params_.look_frames) {
+      looked_ < params_.look_frames &&
+      (params_.look_at_drop_edges || !cutAtLookedOver(*in.map, in.last_control.cut_at_O))) {
     ++looked_;
     plan.mode = "look";  // no waypoints: the agent turns on the spot
     return plan;

@@ -97,8 +97,11 @@ class HiTMapPlanner : public ExplorationPlanner {
     // (the controller still checks every arc on the local map).
     int hold_frames = 10;
     // When the controller cut the path at hidden cells right beside the robot, it first turns on the spot (an empty
-    // plan) for up to look_frames frames to see them, then gives the frontier up.
+    // plan) for up to look_frames frames to see them, then gives the frontier up - at once where the cut lies at
+    // looked-over cells (a drop's edge: what hides them is the drop, and turning does not show them; along the slopes
+    // plateau's cliff edge the robot looked 16 frames at each frontier there, 701 frames to the goal instead of 399).
     int look_frames = 8;
+    bool look_at_drop_edges = false;  // true: look there too (the behaviour before stop 29)
     // Not the paper's: before its first choice of a frontier the robot turns on the spot (empty plans) until its
     // heading has turned this much in all (0: off), or a frame in which it did not turn; a goal known meanwhile
     // (backtrace) ends the turn, and a first frame whose points lie all round the robot (a lidar) skips it. A
