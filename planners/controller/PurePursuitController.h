@@ -129,14 +129,14 @@ class PurePursuitController : public LocalController {
   // True when the disc at p_O covers an Unknown cell that the disc at from_O does not cover (holes excepted, class
   // comment), or p_O lies outside the window. Covered: the cell's centre within map.robot_radius_m, or, with
   // body_radius_m > 0, its square nearer than body_radius_m (what the centres miss at a cell's corner).
+  static bool sweepsUnknown(const map::OccupancyGrid& map, const Vec2& from_O, const Vec2& p_O,
+                            double body_radius_m = 0.0);
+
   // The bearing from `yaw` (signed) of the first Unknown cell that the disc along path_O's next look_path_m, from
   // the point nearest to `robot` on, covers and does not cover at `robot` (holes excepted, as sweepsUnknown), lying
   // outside view_half_angle_rad and at least view_min_range_m from the robot; 0 when there is none.
   double unseenAlongPath(const Vec2& robot, double yaw, const std::vector<Vec2>& path_O,
                          const map::OccupancyGrid& map) const;
-
-  static bool sweepsUnknown(const map::OccupancyGrid& map, const Vec2& from_O, const Vec2& p_O,
-                            double body_radius_m = 0.0);
 
   // True when the disc of radius_m at p_O comes nearer than radius_m to the square of a NonTraversable cell of the
   // window (cells off the window are not looked at).

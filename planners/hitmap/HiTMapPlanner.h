@@ -161,7 +161,9 @@ class HiTMapPlanner : public ExplorationPlanner {
     retreat_.clear();
     nothing_frames_ = 0;
   }
-  std::size_t memoryBytes() const override { return known_walls_ ? walls_.memoryBytes() : 0; }
+  std::size_t memoryBytes() const override {
+    return (known_walls_ ? walls_.memoryBytes() : 0) + (trail_.capacity() + retreat_.capacity()) * sizeof(Vec2);
+  }
   PlannerTimes lastTimes() const override { return times_; }
   const std::vector<Vec2>& givenUp() const { return given_up_; }
   // The frontier being driven to (none right after it was given up) and F_last, the utility's last chosen one.
