@@ -1,12 +1,23 @@
 #include "hitmap/navigation/RunConfig.h"
 
 #include <cctype>
+#include <cmath>
 
 #include "hitmap/common/Error.h"
 #include "hitmap/hitmap/BindParams.h"
 #include "hitmap/sim/BindParams.h"
 
 namespace hitmap::navigation {
+
+namespace {
+// The controller's view (look_before_unknown) is the sensor's: the camera's field of view and near limit; the lidar
+// sees all round.
+void setControllerView(RunConfig& c) {
+  auto& ctl = c.agent.controller;
+  ctl.view_half_angle_rad = c.episode.lidar ? M_PI : 0.5 * c.episode.camera.hfov_rad;
+  ctl.view_min_range_m = c.episode.lidar ? 0.0 : c.episode.camera.min_range_m;
+}
+}  // namespace
 
 RunConfig runProfile(const std::string& name) {
   RunConfig c;
@@ -37,8 +48,7 @@ RunConfig runProfile(const std::string& name) {
   // either (the bug trap's unseen jamb: 0.201 m at the samples, a collision in between; stop 23). They are off by
   // default (controller.keep_disc_off_unknown, keep_body_off_obstacles).
   c.agent.controller.body_radius_m = c.episode.robot.radius_m + 0.02;
-  c.agent.controller.view_half_angle_rad = c.episode.lidar ? M_PI : 0.5 * c.episode.camera.hfov_rad;
-  c.agent.controller.view_min_range_m = c.episode.lidar ? 0.0 : c.episode.camera.min_range_m;
+  setControllerView(c);
   c.episode.max_frames = 1500;
   return c;
 }
@@ -108,11 +118,7 @@ RunConfigBinding::RunConfigBinding(io::ParamTable& t, RunConfig& c) : sensor_(c.
 
 void RunConfigBinding::applyTo(RunConfig& config) const {
   config.episode.lidar = sensor_ == "lidar";
-  // The controller's view (look_before_unknown) is the sensor's: the camera's field of view and near limit; the
-  // lidar sees all round.
-  auto& ctl = config.agent.controller;
-  ctl.view_half_angle_rad = config.episode.lidar ? M_PI : 0.5 * config.episode.camera.hfov_rad;
-  ctl.view_min_range_m = config.episode.lidar ? 0.0 : config.episode.camera.min_range_m;
+  setControllerView(config);  // after the sensor and the camera's keys were set
 }
 
 std::string plannerKeyPrefix(const std::string& planner) {

@@ -1,6 +1,5 @@
 #pragma once
 
-#include <cmath>
 #include <memory>
 #include <string>
 #include <utility>
@@ -26,8 +25,9 @@ inline navigation::NavigationAgent::Params simAgentConfig() {
   // off by default).
   p.controller.body_radius_m = 0.2 + 0.02;
   // The camera's view for controller.look_before_unknown (off by default), as navigate sets it.
-  p.controller.view_half_angle_rad = 0.5 * 77.0 * M_PI / 180.0;
-  p.controller.view_min_range_m = 0.4;
+  const sim::DepthCamera::Params camera = sim::EpisodeParams{}.camera;
+  p.controller.view_half_angle_rad = 0.5 * camera.hfov_rad;
+  p.controller.view_min_range_m = camera.min_range_m;
   return p;
 }
 
